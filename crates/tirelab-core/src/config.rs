@@ -1,0 +1,202 @@
+//! The description of one tire for the thermal model (deserialized from the
+//! JSON that the Python package builds from a validated YAML parameter set).
+
+use serde::Deserialize;
+
+use crate::material::Material;
+use crate::patch::PatchModel;
+use crate::{ConfigError, N_LAYERS};
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct Layer {
+    pub name: String,
+    pub thickness: f64,
+    pub nodes: usize,
+    pub material: Material,
+}
+
+/// Toroidal motorcycle tire: outer (crown) radius in the wheel plane and the
+/// radius of the crown arc across the section.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Geometry {
+    pub unloaded_radius: f64,
+    pub crown_radius: f64,
+    /// Developed width of the tread band (arc length across the crown).
+    pub tread_width: f64,
+}
+
+/// Friction power, equation 8 of the thermoRIDE paper.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Friction {
+    /// Fraction of the sliding power that enters the tire (rest to the road).
+    pub share_to_tire: f64,
+}
+
+/// Strain energy loss: rolling-resistance force of the SAE J2452 form times
+/// rolling speed, with camber and tangential-force terms.
+#[derive(Debug, Clone, Deserialize)]
+pub struct StrainEnergyLoss {
+    /// F_rr = (p/p_ref)^alpha (Fz/Fz_ref)^beta Fz_ref (a + b v + c v^2)
+    pub p_ref: f64,
+    pub fz_ref: f64,
+    pub alpha: f64,
+    pub beta: f64,
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    /// Multiplies the rolling part by (1 + camber_gain sin^2 camber).
+    pub camber_gain: f64,
+    /// Hysteresis loss factor of the tangential carcass deflection energy.
+    pub loss_factor: f64,
+    pub stiffness_x: f64,
+    pub stiffness_y: f64,
+    /// Share of the loss in each layer, surface inwards (normalized on load).
+    pub layer_weights: [f64; N_LAYERS],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct RoadConduction {
+    /// Equivalent tire-road contact conductance H_c, W/(m^2 K).
+    pub conductance: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case")]
+pub enum OutsideConvection {
+    /// Constant h, W/(m^2 K).
+    Constant { h: f64 },
+    /// Cylinder in cross flow (Churchill-Bernstein) blended with natural
+    /// convection from a horizontal cylinder (Churchill-Chu); `scale`
+    /// multiplies the Nusselt number.
+    Correlation { scale: f64 },
+}
+
+/// Inner liner to inner air: h = h0 + h1 * |v|^exponent.
+#[derive(Debug, Clone, Deserialize)]
+pub struct InsideConvection {
+    pub h0: f64,
+    pub h1: f64,
+    pub exponent: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct InnerAir {
+    pub volume: f64,
+    /// Absolute pressure set cold, Pa, at `set_temperature`.
+    pub set_pressure_abs: f64,
+    pub set_temperature: f64,
+    pub ambient_pressure: f64,
+    /// Hold the inner air at its initial temperature (an infinite reservoir).
+    #[serde(default)]
+    pub fixed_temperature: bool,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct ThermalConfig {
+    pub geometry: Geometry,
+    pub layers: Vec<Layer>,
+    /// Widths of the ribs across the developed tread, left shoulder first.
+    pub rib_widths: Vec<f64>,
+    pub sectors: usize,
+    pub dt: f64,
+    pub patch: PatchModel,
+    pub friction: Option<Friction>,
+    pub strain_energy_loss: Option<StrainEnergyLoss>,
+    pub road_conduction: Option<RoadConduction>,
+    pub outside_convection: Option<OutsideConvection>,
+    pub inside_convection: Option<InsideConvection>,
+    pub inner_air: InnerAir,
+    pub initial_temperature: f64,
+    pub initial_air_temperature: f64,
+}
+
+fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ConfigError::new(key, "must be finite and positive")) }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(ConfigError::new(key, "must be finite and >= 0")) }
+}
+
+impl ThermalConfig {
+    pub fn from_json(text: &str) -> Result<Self, ConfigError> {
+        let cfg: Self = serde_json::from_str(text).map_err(|e| ConfigError::new("config", &e.to_string()))?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let g = &self.geometry;
+        positive("geometry.unloaded_radius", g.unloaded_radius)?;
+        positive("geometry.crown_radius", g.crown_radius)?;
+        positive("geometry.tread_width", g.tread_width)?;
+        if self.layers.len() != N_LAYERS {
+            return Err(ConfigError::new("layers", "a tire has exactly six layers"));
+        }
+        for (i, l) in self.layers.iter().enumerate() {
+            let key = format!("layers.{}", l.name);
+            if l.name != crate::LAYER_NAMES[i] {
+                return Err(ConfigError::new(&key, &format!("layer {i} must be {}", crate::LAYER_NAMES[i])));
+            }
+            positive(&format!("{key}.thickness"), l.thickness)?;
+            if l.nodes == 0 {
+                return Err(ConfigError::new(&format!("{key}.nodes"), "needs at least one node"));
+            }
+            l.material.validate(&format!("{key}.material"))?;
+        }
+        if self.rib_widths.is_empty() || self.rib_widths.len() > 16 {
+            return Err(ConfigError::new("ribs", "1 to 16 ribs"));
+        }
+        for w in &self.rib_widths {
+            positive("rib_widths", *w)?;
+        }
+        let total: f64 = self.rib_widths.iter().sum();
+        if (total - g.tread_width).abs() > 1e-9 * g.tread_width {
+            return Err(ConfigError::new("rib_widths", "must add up to geometry.tread_width"));
+        }
+        if self.sectors == 0 || self.sectors > 3600 {
+            return Err(ConfigError::new("sectors", "1 to 3600 sectors"));
+        }
+        positive("dt", self.dt)?;
+        self.patch.validate()?;
+        if let Some(f) = &self.friction {
+            if !(0.0..=1.0).contains(&f.share_to_tire) {
+                return Err(ConfigError::new("friction.share_to_tire", "must be within 0..1"));
+            }
+        }
+        if let Some(s) = &self.strain_energy_loss {
+            let k = "strain_energy_loss";
+            positive(&format!("{k}.p_ref"), s.p_ref)?;
+            positive(&format!("{k}.fz_ref"), s.fz_ref)?;
+            for (name, v) in [("a", s.a), ("b", s.b), ("c", s.c), ("camber_gain", s.camber_gain), ("loss_factor", s.loss_factor)] {
+                non_negative(&format!("{k}.{name}"), v)?;
+            }
+            positive(&format!("{k}.stiffness_x"), s.stiffness_x)?;
+            positive(&format!("{k}.stiffness_y"), s.stiffness_y)?;
+            if s.layer_weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) || s.layer_weights.iter().sum::<f64>() <= 0.0 {
+                return Err(ConfigError::new(&format!("{k}.layer_weights"), "must be >= 0 and not all zero"));
+            }
+        }
+        if let Some(r) = &self.road_conduction {
+            non_negative("road_conduction.conductance", r.conductance)?;
+        }
+        match &self.outside_convection {
+            Some(OutsideConvection::Constant { h }) => non_negative("outside_convection.h", *h)?,
+            Some(OutsideConvection::Correlation { scale }) => non_negative("outside_convection.scale", *scale)?,
+            None => {}
+        }
+        if let Some(c) = &self.inside_convection {
+            non_negative("inside_convection.h0", c.h0)?;
+            non_negative("inside_convection.h1", c.h1)?;
+            non_negative("inside_convection.exponent", c.exponent)?;
+        }
+        let a = &self.inner_air;
+        positive("inner_air.volume", a.volume)?;
+        positive("inner_air.set_pressure_abs", a.set_pressure_abs)?;
+        positive("inner_air.set_temperature", a.set_temperature)?;
+        positive("inner_air.ambient_pressure", a.ambient_pressure)?;
+        positive("initial_temperature", self.initial_temperature)?;
+        positive("initial_air_temperature", self.initial_air_temperature)?;
+        Ok(())
+    }
+}

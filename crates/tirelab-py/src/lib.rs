@@ -1,0 +1,145 @@
+//! Thin PyO3 bindings: numpy arrays in, numpy arrays out, whole time series
+//! per call. No physics here.
+
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use tirelab_core::solver::{Energy, Outputs, Sample};
+use tirelab_core::{Inputs, ThermalConfig, ThermalModel};
+
+/// The thermal model of one tire, advanced in Rust over whole input series.
+#[pyclass(module = "tirelab._core")]
+struct ThermalStepper {
+    model: ThermalModel,
+    out: Outputs,
+}
+
+#[pymethods]
+impl ThermalStepper {
+    #[new]
+    fn new(config_json: &str, t0: f64) -> PyResult<Self> {
+        let cfg = ThermalConfig::from_json(config_json).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let model = ThermalModel::new(cfg, t0).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self { model, out: Outputs::default() })
+    }
+
+    /// Advances `n_steps` steps on the sampled inputs (`t` and the 11 input
+    /// channels in the order of Table 2, SI), recording every `output_every`.
+    #[pyo3(signature = (t, channels, n_steps, output_every, reserve_rows = 0))]
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        t: PyReadonlyArray1<'_, f64>,
+        channels: Vec<PyReadonlyArray1<'_, f64>>,
+        n_steps: usize,
+        output_every: usize,
+        reserve_rows: usize,
+    ) -> PyResult<()> {
+        if channels.len() != 11 {
+            return Err(PyValueError::new_err("run needs the 11 input channels"));
+        }
+        let t = t.as_slice()?;
+        let cols: Vec<&[f64]> = channels.iter().map(|c| c.as_slice()).collect::<Result<_, _>>()?;
+        if t.is_empty() || cols.iter().any(|c| c.len() != t.len()) {
+            return Err(PyValueError::new_err("channels must be non-empty and as long as t"));
+        }
+        let inputs = Inputs { t, channels: cols.try_into().expect("11 channels") };
+        self.model.reserve(&mut self.out, reserve_rows);
+        let (model, out) = (&mut self.model, &mut self.out);
+        py.allow_threads(|| model.run(&inputs, n_steps, output_every, out))
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// One step for co-simulation, inputs in SI.
+    #[pyo3(signature = (*, fz, fx, fy, vx, vy, slip_ratio, slip_angle, omega, camber, t_air, t_track))]
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        fz: f64,
+        fx: f64,
+        fy: f64,
+        vx: f64,
+        vy: f64,
+        slip_ratio: f64,
+        slip_angle: f64,
+        omega: f64,
+        camber: f64,
+        t_air: f64,
+        t_track: f64,
+    ) -> PyResult<()> {
+        let u = Sample { fz, fx, fy, vx, vy, slip_ratio, slip_angle, omega, camber, t_air, t_track };
+        self.model.step(&u).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// The recorded outputs so far, as numpy arrays; clears the record.
+    fn take_outputs<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = std::mem::take(&mut self.out);
+        let d = PyDict::new(py);
+        d.set_item("t", out.t.into_pyarray(py))?;
+        d.set_item("layers", out.layers.into_pyarray(py))?;
+        d.set_item("ribs", out.ribs.into_pyarray(py))?;
+        d.set_item("inner_air_temperature", out.inner_air_temperature.into_pyarray(py))?;
+        d.set_item("inner_air_pressure", out.inner_air_pressure.into_pyarray(py))?;
+        d.set_item("energy", out.energy.into_pyarray(py))?;
+        d.set_item("patch", out.patch.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// Cell temperatures, K, shape (ribs, sectors, nodes).
+    fn temperatures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (ny, ns, nz) = self.model.shape();
+        let a = PyArray1::from_slice(py, self.model.temperatures());
+        Ok(a.reshape([ny, ns, nz])?.into_any())
+    }
+
+    fn node_depths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.model.node_depths().into_pyarray(py)
+    }
+
+    fn node_layers(&self) -> Vec<usize> {
+        self.model.node_layers().to_vec()
+    }
+
+    fn rib_centres<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.model.rib_centres().into_pyarray(py)
+    }
+
+    /// Cumulative energies, J, keyed by Energy::NAMES.
+    fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = self.model.energy();
+        let d = PyDict::new(py);
+        let values = [e.stored, e.friction, e.strain_energy_loss, e.road_conduction, e.outside_convection, e.inside_convection];
+        for (k, v) in Energy::NAMES.iter().zip(values) {
+            d.set_item(*k, v)?;
+        }
+        Ok(d)
+    }
+
+    fn energy_residual(&self) -> f64 {
+        self.model.energy_residual()
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.model.time()
+    }
+
+    #[getter]
+    fn inner_air_temperature(&self) -> f64 {
+        self.model.inner_air_temperature()
+    }
+
+    #[getter]
+    fn inner_air_pressure(&self) -> f64 {
+        self.model.inner_air_pressure()
+    }
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<ThermalStepper>()?;
+    m.add("ENERGY_TERMS", Energy::NAMES.to_vec())?;
+    m.add("LAYER_NAMES", tirelab_core::LAYER_NAMES.to_vec())?;
+    Ok(())
+}

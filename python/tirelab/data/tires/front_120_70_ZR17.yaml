@@ -1,0 +1,57 @@
+# Racing-motorcycle front slick, 120/70 ZR17. Starts from the rear tire of the
+# same range (same compounds and heat-exchange laws) and changes what differs.
+base: rear_180_55_ZR17
+name: front_120_70_ZR17
+description: Racing motorcycle front slick 120/70 ZR17, medium compound
+position: front
+
+geometry:
+  source: >-
+    section width, aspect ratio and rim diameter from the ETRTO size designation
+    120/70 ZR17; crown radius assumption (about half the section width); tread half
+    angle assumption (tread covers 60 deg of lean)
+  section_width: 120 mm
+  aspect_ratio: 0.70
+  rim_diameter: 17 in
+  crown_radius: 60 mm
+  tread_half_angle: 60 deg
+
+# Assumption: a thinner tread and carcass than the rear (8.4 mm in all).
+layers:
+  tread_surface: {thickness: 1.0 mm, nodes: 1, material: tread}
+  tread_core: {thickness: 2.4 mm, nodes: 3, material: tread}
+  tread_base: {thickness: 1.6 mm, nodes: 2, material: tread}
+  belt: {thickness: 1.0 mm, nodes: 1, material: belt}
+  plies: {thickness: 1.4 mm, nodes: 2, material: plies}
+  inner_liner: {thickness: 1.0 mm, nodes: 1, material: liner}
+
+inflation:
+  source: >-
+    cold gauge pressure: assumption typical of racing front slicks without warmers;
+    inner air volume: geometric estimate from the section (120 mm x 84 mm, 0.75 fill)
+    times the mean circumference
+  pressure: 2.1 bar
+  set_temperature: 20 degC
+  inner_air_volume: 10 L
+
+window:
+  source: assumption for a medium racing front compound (tread core 75 to 105 degC)
+  lower: 75 degC
+  optimum: 90 degC
+  upper: 105 degC
+
+contact_patch:
+  source: >-
+    toroidal crown; kz = k0 + kp*p is an assumption giving 187 N/mm at 2.1 bar
+    (Cossalter, Motorcycle Dynamics, 2006, ch. 2, range for 120/70 fronts)
+  model: toroidal
+  stiffness_at_zero_pressure: 40 N/mm
+  stiffness_per_bar: 70 N/mm
+
+heat_exchange:
+  strain_energy_loss:
+    source: >-
+      as the rear (SAE J2452 form), reference load the front static load of the
+      paper's 110 kg bike with a 70 kg rider
+    fz_ref: 700 N
+    p_ref: 2.1 bar

@@ -1,0 +1,134 @@
+# Racing-motorcycle rear slick, 180/55 ZR17 (the size of the thermoRIDE
+# paper's Pre-Moto3 class). Quantities carry their units; every section says
+# where its numbers come from. "Assumption" marks a representative value
+# chosen by the tirelab team, to be replaced by a characterization
+# (thermal properties: laser test, paper section 2.5; footprints: section 2.4).
+name: rear_180_55_ZR17
+description: Racing motorcycle rear slick 180/55 ZR17, medium compound
+position: rear
+
+geometry:
+  source: >-
+    section width, aspect ratio and rim diameter from the ETRTO size designation
+    180/55 ZR17; crown radius assumption (near-circular racing profile, about half
+    the section width); tread half angle assumption (tread covers 60 deg of lean)
+  section_width: 180 mm
+  aspect_ratio: 0.55
+  rim_diameter: 17 in
+  crown_radius: 90 mm
+  tread_half_angle: 60 deg
+
+materials:
+  tread:
+    source: >-
+      assumption for a carbon-black-filled racing compound: density of filled SBR;
+      c(T) rising with temperature and k(T) falling slightly, as in the TRTLab
+      results (paper Fig. 5: tread conducts more than the inner liner, similar
+      specific heat)
+    density: 1150 kg/m^3
+    specific_heat: {unit: J/(kg*K), temperature_unit: degC, points: [[0, 1350], [50, 1550], [100, 1750], [150, 1900]]}
+    conductivity: {unit: W/(m*K), temperature_unit: degC, points: [[0, 0.31], [100, 0.28], [150, 0.27]]}
+  belt:
+    source: >-
+      assumption: steel-cord/rubber composite, 15 % steel by volume; density and c
+      mixed by mass, k between the series and parallel bounds (paper Fig. 5: the
+      belt conducts much more than the rubber)
+    density: 2150 kg/m^3
+    specific_heat: {unit: J/(kg*K), temperature_unit: degC, points: [[0, 900], [150, 1000]]}
+    conductivity: {unit: W/(m*K), temperature_unit: degC, points: [[0, 1.2], [150, 1.2]]}
+  plies:
+    source: assumption for nylon/aramid cord in rubber (cord-rubber composite values)
+    density: 1200 kg/m^3
+    specific_heat: {unit: J/(kg*K), temperature_unit: degC, points: [[0, 1450], [150, 1750]]}
+    conductivity: {unit: W/(m*K), temperature_unit: degC, points: [[0, 0.25], [150, 0.24]]}
+  liner:
+    source: assumption for a halobutyl inner liner (lower k than the tread, similar c; paper Fig. 5)
+    density: 1150 kg/m^3
+    specific_heat: {unit: J/(kg*K), temperature_unit: degC, points: [[0, 1350], [50, 1550], [100, 1750], [150, 1900]]}
+    conductivity: {unit: W/(m*K), temperature_unit: degC, points: [[0, 0.20], [150, 0.18]]}
+
+# Six layers from the tread surface inwards (paper section 2.2). Thicknesses
+# are an assumption for a racing slick (10 mm in all).
+layers:
+  tread_surface: {thickness: 1.0 mm, nodes: 1, material: tread}
+  tread_core: {thickness: 3.0 mm, nodes: 3, material: tread}
+  tread_base: {thickness: 2.0 mm, nodes: 2, material: tread}
+  belt: {thickness: 1.2 mm, nodes: 1, material: belt}
+  plies: {thickness: 1.6 mm, nodes: 2, material: plies}
+  inner_liner: {thickness: 1.2 mm, nodes: 1, material: liner}
+
+ribs:
+  count: 16
+
+inflation:
+  source: >-
+    cold gauge pressure: assumption typical of racing rear slicks without warmers;
+    inner air volume: geometric estimate from the section (180 mm x 99 mm, 0.75
+    fill of the rectangle) times the mean circumference
+  pressure: 1.9 bar
+  set_temperature: 20 degC
+  inner_air_volume: 19 L
+
+window:
+  source: assumption for a medium racing compound (tread core 80 to 110 degC)
+  lower: 80 degC
+  optimum: 95 degC
+  upper: 110 degC
+
+contact_patch:
+  source: >-
+    toroidal crown pressed by the deflection Fz/kz(p); kz = k0 + kp*p is an
+    assumption giving 190 N/mm at 1.9 bar, within the range reported for 180/55
+    rears (Cossalter, Motorcycle Dynamics, 2006, ch. 2)
+  model: toroidal
+  stiffness_at_zero_pressure: 40 N/mm
+  stiffness_per_bar: 80 N/mm
+
+heat_exchange:
+  friction:
+    source: >-
+      assumption: rubber friction on asphalt is mostly hysteretic (Persson 2001),
+      dissipated inside the rubber (taken as 60 %); the adhesive rest splits by
+      thermal effusivity, tread 754 vs asphalt 1590 J/(m^2 K s^0.5), i.e. 32 % to
+      the tire: 0.6 + 0.4 * 0.32 = 0.73
+    share_to_tire: 0.73
+  strain_energy_loss:
+    source: >-
+      rolling-resistance form of SAE J2452 (p^alpha Fz^beta (a + b v + c v^2)) with
+      exponents typical of that standard's fits; level a is an assumption for a
+      racing tire (Crr 0.015, higher hysteresis than road tires); camber gain, loss
+      factor and carcass stiffnesses are assumptions; layer weights follow the
+      paper (belt and plies are the main SEL contributors, section 2.2)
+    p_ref: 1.9 bar
+    fz_ref: 1100 N
+    alpha: -0.4
+    beta: 0.9
+    a: 0.015
+    b: 1.0e-4 s/m
+    c: 1.0e-6 s^2/m^2
+    camber_gain: 0.5
+    loss_factor: 0.2
+    stiffness_x: 150 N/mm
+    stiffness_y: 100 N/mm
+    layer_weights: {tread_surface: 0.05, tread_core: 0.2, tread_base: 0.2, belt: 0.25, plies: 0.25, inner_liner: 0.05}
+  road_conduction:
+    source: >-
+      assumption: the road-side transient contact conductance 2e/sqrt(pi t_c) is of
+      order 1e4 W/(m^2 K) for contact times of a few ms; the tread-cell resistance
+      limits the flux, so 5000 W/(m^2 K) is used
+    conductance: 5000 W/(m^2*K)
+  outside_convection:
+    source: >-
+      cylinder of the tire diameter in cross flow at the rolling speed
+      (Churchill and Bernstein 1977) blended with natural convection (Churchill and
+      Chu 1975); scale 1 (no calibration)
+    law: correlation
+    scale: 1.0
+  inside_convection:
+    source: >-
+      assumption: natural convection at rest (5 W/(m^2 K)), forced by the rotating
+      cavity flow, scaling as Re^0.8, 40 W/(m^2 K) at 30 m/s
+    h0: 5 W/(m^2*K)
+    h_ref: 40 W/(m^2*K)
+    v_ref: 30 m/s
+    exponent: 0.8

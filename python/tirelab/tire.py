@@ -1,0 +1,423 @@
+"""Tire parameter sets: YAML files validated on load (pydantic), every number
+with a unit and every section with its source."""
+
+from __future__ import annotations
+
+import copy
+import math
+from functools import partial
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+import yaml
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+
+from .errors import ParameterError
+from .units import quantity_to_si
+
+LAYERS = ("tread_surface", "tread_core", "tread_base", "belt", "plies", "inner_liner")
+MECHANISMS = ("friction", "strain_energy_loss", "road_conduction", "outside_convection", "inside_convection")
+
+
+def _si(unit: str):
+    return BeforeValidator(partial(quantity_to_si, si_unit=unit))
+
+
+Length = Annotated[float, _si("m"), Field(gt=0)]
+Angle = Annotated[float, _si("rad")]
+Temperature = Annotated[float, _si("K"), Field(gt=0)]
+Pressure = Annotated[float, _si("Pa")]
+Volume = Annotated[float, _si("m^3"), Field(gt=0)]
+Density = Annotated[float, _si("kg/m^3"), Field(gt=0)]
+Force = Annotated[float, _si("N"), Field(gt=0)]
+Stiffness = Annotated[float, _si("N/m"), Field(ge=0)]
+HeatTransfer = Annotated[float, _si("W/(m^2*K)"), Field(ge=0)]
+Speed = Annotated[float, _si("m/s"), Field(gt=0)]
+Source = Annotated[str, Field(min_length=3)]
+
+
+class _Spec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class PropertyTable(_Spec):
+    """A property against temperature, linearly interpolated, constant beyond the ends."""
+
+    unit: str
+    temperature_unit: str = "degC"
+    points: list[tuple[float, float]] = Field(min_length=1)
+
+    def to_core(self, si_unit: str) -> dict:
+        t = [quantity_to_si(f"{p[0]} {self.temperature_unit}", "K") for p in self.points]
+        v = [quantity_to_si(f"{p[1]} {self.unit}", si_unit) for p in self.points]
+        if any(b <= a for a, b in zip(t, t[1:])):
+            raise ValueError("temperatures must increase strictly")
+        if any(x <= 0 for x in v):
+            raise ValueError("values must be positive")
+        return {"temperature": t, "value": v}
+
+
+class MaterialSpec(_Spec):
+    source: Source
+    density: Density
+    specific_heat: PropertyTable
+    conductivity: PropertyTable
+
+    @model_validator(mode="after")
+    def _tables(self):
+        self.specific_heat.to_core("J/(kg*K)")
+        self.conductivity.to_core("W/(m*K)")
+        return self
+
+    def to_core(self) -> dict:
+        return {
+            "density": self.density,
+            "specific_heat": self.specific_heat.to_core("J/(kg*K)"),
+            "conductivity": self.conductivity.to_core("W/(m*K)"),
+        }
+
+
+class LayerSpec(_Spec):
+    thickness: Length
+    nodes: int = Field(ge=1, le=50)
+    material: str
+
+
+class Geometry(_Spec):
+    source: Source
+    section_width: Length
+    aspect_ratio: float = Field(gt=0.2, lt=1.2)
+    rim_diameter: Length
+    crown_radius: Length
+    tread_half_angle: Angle = Field(gt=0.1, lt=1.4)
+
+    @property
+    def unloaded_radius(self) -> float:
+        return 0.5 * self.rim_diameter + self.aspect_ratio * self.section_width
+
+    @property
+    def tread_width(self) -> float:
+        """Developed width of the tread band: the crown arc over +-tread_half_angle."""
+        return 2.0 * self.crown_radius * self.tread_half_angle
+
+    @model_validator(mode="after")
+    def _fits(self):
+        if self.crown_radius >= self.unloaded_radius:
+            raise ValueError("crown_radius must be smaller than the unloaded radius")
+        return self
+
+
+class Ribs(_Spec):
+    count: int = Field(default=16, ge=1, le=16)
+    relative_widths: list[Annotated[float, Field(gt=0)]] | None = None
+
+    @model_validator(mode="after")
+    def _widths(self):
+        if self.relative_widths is not None and len(self.relative_widths) != self.count:
+            raise ValueError("relative_widths needs one value per rib")
+        return self
+
+
+class Inflation(_Spec):
+    source: Source
+    pressure: Pressure = Field(gt=0, description="gauge pressure set at set_temperature")
+    set_temperature: Temperature
+    inner_air_volume: Volume
+    ambient_pressure: Pressure = Field(default=101325.0, gt=0)
+
+
+class Window(_Spec):
+    source: Source
+    lower: Temperature
+    optimum: Temperature
+    upper: Temperature
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.lower < self.optimum < self.upper:
+            raise ValueError("needs lower < optimum < upper")
+        return self
+
+
+class ContactPatch(_Spec):
+    source: Source
+    model: Literal["toroidal", "map"] = "toroidal"
+    stiffness_at_zero_pressure: Stiffness | None = None
+    stiffness_per_bar: Stiffness | None = None
+    file: str | None = None
+    clamp: bool = False
+
+    @model_validator(mode="after")
+    def _complete(self):
+        if self.model == "toroidal" and (self.stiffness_at_zero_pressure is None or self.stiffness_per_bar is None):
+            raise ValueError("the toroidal patch needs stiffness_at_zero_pressure and stiffness_per_bar")
+        if self.model == "toroidal" and self.stiffness_at_zero_pressure <= 0:
+            raise ValueError("stiffness_at_zero_pressure must be positive")
+        if self.model == "map" and not self.file:
+            raise ValueError("the map patch needs file: a CSV of footprints")
+        return self
+
+
+class Friction(_Spec):
+    source: Source
+    enabled: bool = True
+    share_to_tire: float = Field(ge=0, le=1)
+
+
+class StrainEnergyLoss(_Spec):
+    source: Source
+    enabled: bool = True
+    p_ref: Pressure = Field(gt=0)
+    fz_ref: Force
+    alpha: float
+    beta: float
+    a: float = Field(ge=0)
+    b: Annotated[float, _si("s/m"), Field(ge=0)]
+    c: Annotated[float, _si("s^2/m^2"), Field(ge=0)]
+    camber_gain: float = Field(ge=0)
+    loss_factor: float = Field(ge=0, le=1)
+    stiffness_x: Stiffness
+    stiffness_y: Stiffness
+    layer_weights: dict[Literal[LAYERS], Annotated[float, Field(ge=0)]]
+
+    @model_validator(mode="after")
+    def _weights(self):
+        if sum(self.layer_weights.values()) <= 0:
+            raise ValueError("layer_weights must not all be zero")
+        if self.stiffness_x <= 0 or self.stiffness_y <= 0:
+            raise ValueError("stiffness_x and stiffness_y must be positive")
+        return self
+
+
+class RoadConduction(_Spec):
+    source: Source
+    enabled: bool = True
+    conductance: HeatTransfer
+
+
+class OutsideConvection(_Spec):
+    source: Source
+    enabled: bool = True
+    law: Literal["correlation", "constant"] = "correlation"
+    scale: float = Field(default=1.0, ge=0)
+    h: HeatTransfer | None = None
+
+    @model_validator(mode="after")
+    def _h(self):
+        if self.law == "constant" and self.h is None:
+            raise ValueError("the constant law needs h")
+        return self
+
+
+class InsideConvection(_Spec):
+    """h = h0 + (h_ref - h0) * (|v| / v_ref)^exponent."""
+
+    source: Source
+    enabled: bool = True
+    h0: HeatTransfer
+    h_ref: HeatTransfer
+    v_ref: Speed
+    exponent: float = Field(ge=0, le=2)
+
+
+class HeatExchange(_Spec):
+    friction: Friction
+    strain_energy_loss: StrainEnergyLoss
+    road_conduction: RoadConduction
+    outside_convection: OutsideConvection
+    inside_convection: InsideConvection
+
+
+class TireSpec(_Spec):
+    name: str
+    description: str
+    position: Literal["front", "rear"]
+    geometry: Geometry
+    materials: dict[str, MaterialSpec]
+    layers: dict[str, LayerSpec]
+    ribs: Ribs = Ribs()
+    inflation: Inflation
+    window: Window
+    contact_patch: ContactPatch
+    heat_exchange: HeatExchange
+
+    @model_validator(mode="after")
+    def _layers(self):
+        if tuple(self.layers) != LAYERS:
+            raise ValueError(f"layers must be, in this order: {', '.join(LAYERS)}")
+        for name, layer in self.layers.items():
+            if layer.material not in self.materials:
+                raise ValueError(f"layer {name} uses unknown material '{layer.material}'")
+        return self
+
+
+def _deep_merge(base: dict, top: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in top.items():
+        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+    return out
+
+
+def _format_errors(err: ValidationError, where: str) -> str:
+    first = err.errors()[0]
+    key = ".".join(str(p) for p in first["loc"]) or "(top level)"
+    msg = first["msg"].removeprefix("Value error, ")
+    more = f" (and {err.error_count() - 1} more)" if err.error_count() > 1 else ""
+    return f"{where}: key '{key}': {msg}{more}"
+
+
+def _shipped() -> Path:
+    return Path(str(resources.files("tirelab") / "data" / "tires"))
+
+
+class Tire:
+    """A validated tire parameter set.
+
+    >>> rear = Tire.load("rear_180_55_ZR17")
+    >>> softer = rear.override({"heat_exchange.road_conduction.conductance": "1500 W/(m^2*K)"})
+    """
+
+    def __init__(self, raw: dict, where: str = "<dict>", folder: Path | None = None):
+        try:
+            self.spec = TireSpec.model_validate(raw)
+        except ValidationError as e:
+            raise ParameterError(_format_errors(e, where)) from None
+        self.raw = raw
+        self.where = where
+        self.folder = folder or Path.cwd()
+        self.footprints = None
+        if self.spec.contact_patch.model == "map":
+            from .footprints import FootprintMap
+
+            path = Path(self.spec.contact_patch.file)
+            self.footprints = FootprintMap.read(path if path.is_absolute() else self.folder / path)
+
+    @classmethod
+    def names(cls) -> list[str]:
+        return sorted(p.stem for p in _shipped().glob("*.yaml"))
+
+    @classmethod
+    def load(cls, name_or_path: str | Path) -> "Tire":
+        """A shipped tire by name, or a YAML file. A file may start from a
+        shipped tire with `base: NAME` and change only some keys."""
+        path = Path(name_or_path)
+        if not path.suffix and not path.exists():
+            path = _shipped() / f"{name_or_path}.yaml"
+            if not path.exists():
+                raise ParameterError(f"unknown tire '{name_or_path}'; shipped tires: {', '.join(cls.names())}")
+        if not path.exists():
+            raise ParameterError(f"{path}: no such tire file")
+        try:
+            raw = yaml.safe_load(path.read_text())
+        except yaml.YAMLError as e:
+            raise ParameterError(f"{path}: not valid YAML: {e}") from None
+        if not isinstance(raw, dict):
+            raise ParameterError(f"{path}: expected a mapping of keys at the top level")
+        if "base" in raw:
+            base = cls.load(raw.pop("base"))
+            raw = _deep_merge(base.raw, raw)
+        return cls(raw, where=str(path), folder=path.parent)
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    def override(self, changes: dict) -> "Tire":
+        """A copy with dotted keys replaced, e.g. {"window.lower": "85 degC"}."""
+        raw = copy.deepcopy(self.raw)
+        for dotted, value in changes.items():
+            node = raw
+            *path, last = dotted.split(".")
+            for key in path:
+                if not isinstance(node.get(key), dict):
+                    raise ParameterError(f"{self.where}: override '{dotted}': no section '{key}'")
+                node = node[key]
+            node[last] = value
+        return Tire(raw, where=f"{self.where} (overridden)", folder=self.folder)
+
+    def without(self, *mechanisms: str) -> "Tire":
+        """A copy with heat-exchange mechanisms switched off."""
+        for m in mechanisms:
+            if m not in MECHANISMS:
+                raise ParameterError(f"unknown mechanism '{m}'; known: {', '.join(MECHANISMS)}")
+        return self.override({f"heat_exchange.{m}.enabled": False for m in mechanisms})
+
+    def rib_widths(self, ribs: int | None = None) -> list[float]:
+        r = self.spec.ribs
+        n = ribs or r.count
+        if not 1 <= n <= 16:
+            raise ParameterError(f"ribs = {n}: a tire has 1 to 16 ribs")
+        rel = r.relative_widths if (r.relative_widths and n == r.count) else [1.0] * n
+        w = self.spec.geometry.tread_width
+        return [w * x / sum(rel) for x in rel]
+
+    def core_config(self, *, ribs: int | None, sectors: int, dt: float, initial_temperature: float,
+                    initial_air_temperature: float) -> dict:
+        """The model description the Rust core reads (SI)."""
+        s, g, he = self.spec, self.spec.geometry, self.spec.heat_exchange
+        if s.contact_patch.model == "map":
+            patch = self.footprints.to_core(clamp=s.contact_patch.clamp)
+        else:
+            patch = {
+                "model": "toroidal",
+                "unloaded_radius": g.unloaded_radius,
+                "crown_radius": g.crown_radius,
+                "kz0": s.contact_patch.stiffness_at_zero_pressure,
+                "kz_per_pa": s.contact_patch.stiffness_per_bar / 1e5,
+            }
+        sel = he.strain_energy_loss
+        inside = he.inside_convection
+        outside = he.outside_convection
+        return {
+            "geometry": {"unloaded_radius": g.unloaded_radius, "crown_radius": g.crown_radius, "tread_width": g.tread_width},
+            "layers": [
+                {"name": n, "thickness": l.thickness, "nodes": l.nodes, "material": s.materials[l.material].to_core()}
+                for n, l in s.layers.items()
+            ],
+            "rib_widths": self.rib_widths(ribs),
+            "sectors": sectors,
+            "dt": dt,
+            "patch": patch,
+            "friction": {"share_to_tire": he.friction.share_to_tire} if he.friction.enabled else None,
+            "strain_energy_loss": {
+                "p_ref": sel.p_ref, "fz_ref": sel.fz_ref, "alpha": sel.alpha, "beta": sel.beta,
+                "a": sel.a, "b": sel.b, "c": sel.c, "camber_gain": sel.camber_gain,
+                "loss_factor": sel.loss_factor, "stiffness_x": sel.stiffness_x, "stiffness_y": sel.stiffness_y,
+                "layer_weights": [sel.layer_weights.get(n, 0.0) for n in LAYERS],
+            } if sel.enabled else None,
+            "road_conduction": {"conductance": he.road_conduction.conductance} if he.road_conduction.enabled else None,
+            "outside_convection": (
+                ({"law": "constant", "h": outside.h} if outside.law == "constant" else {"law": "correlation", "scale": outside.scale})
+                if outside.enabled else None
+            ),
+            "inside_convection": {
+                "h0": inside.h0,
+                "h1": (inside.h_ref - inside.h0) / inside.v_ref ** inside.exponent,
+                "exponent": inside.exponent,
+            } if inside.enabled else None,
+            "inner_air": {
+                "volume": s.inflation.inner_air_volume,
+                "set_pressure_abs": s.inflation.pressure + s.inflation.ambient_pressure,
+                "set_temperature": s.inflation.set_temperature,
+                "ambient_pressure": s.inflation.ambient_pressure,
+                "fixed_temperature": False,
+            },
+            "initial_temperature": initial_temperature,
+            "initial_air_temperature": initial_air_temperature,
+        }
+
+    def describe(self) -> dict:
+        """The parameter set as read (units as written), plus derived sizes."""
+        g = self.spec.geometry
+        out = copy.deepcopy(self.raw)
+        out["derived"] = {
+            "unloaded_radius": f"{g.unloaded_radius * 1e3:.1f} mm",
+            "tread_width (developed)": f"{g.tread_width * 1e3:.1f} mm",
+            "total thickness": f"{sum(l.thickness for l in self.spec.layers.values()) * 1e3:.2f} mm",
+            "max lean on tread": f"{math.degrees(g.tread_half_angle):.1f} deg",
+        }
+        return out
+
+    def __repr__(self) -> str:
+        return f"Tire({self.name!r})"

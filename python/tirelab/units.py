@@ -1,0 +1,72 @@
+"""Units: one pint registry, `name[unit]` column labels and quantity strings."""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+
+import numpy as np
+import pint
+
+ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+ureg.define("percent = 0.01 = %")
+
+_LABEL = re.compile(r"^\s*([^\[\]]+?)\s*\[([^\[\]]*)\]\s*$")
+_DIMENSIONLESS = {"-", "1", ""}
+
+
+def split_label(label: str) -> tuple[str, str | None]:
+    """`"vx[km/h]"` -> `("vx", "km/h")`; a label without brackets -> (label, None)."""
+    m = _LABEL.match(str(label))
+    if m is None:
+        return str(label).strip(), None
+    return m.group(1), m.group(2).strip()
+
+
+@lru_cache(maxsize=256)
+def parse_unit(unit: str) -> pint.Unit:
+    """A pint unit from its text; `-`, `1` and the empty string mean dimensionless."""
+    if unit.strip() in _DIMENSIONLESS:
+        return ureg.dimensionless
+    return ureg.Unit(unit)
+
+
+def to_si(values, unit: str, si_unit: str) -> np.ndarray:
+    """Converts `values` given in `unit` to `si_unit`; raises ValueError when
+    the unit is unknown or of another dimension."""
+    try:
+        src = parse_unit(unit)
+    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, AssertionError, ValueError) as e:
+        raise ValueError(f"unknown unit '{unit}'") from e
+    dst = parse_unit(si_unit)
+    q = ureg.Quantity(np.asarray(values, dtype=float), src)
+    try:
+        return np.asarray(q.to(dst).magnitude, dtype=float)
+    except pint.errors.DimensionalityError as e:
+        raise ValueError(f"unit '{unit}' is not a unit of {dst.dimensionality}") from e
+
+
+def quantity_to_si(text, si_unit: str) -> float:
+    """`"1.9 bar"` -> 190000.0 for si_unit 'Pa'. A bare number is accepted
+    only for dimensionless quantities."""
+    dst = parse_unit(si_unit)
+    if isinstance(text, bool):
+        raise ValueError("expected a quantity, got a boolean")
+    if isinstance(text, (int, float)):
+        if dst.dimensionless:
+            return float(text)
+        raise ValueError(f"'{text}' needs a unit (of {dst.dimensionality}), e.g. '{text} {si_unit}'")
+    try:
+        q = ureg.Quantity(str(text))
+    except Exception as e:  # pint raises several exception types on bad text
+        raise ValueError(f"cannot read '{text}' as a quantity") from e
+    if not isinstance(q, pint.Quantity):
+        q = ureg.Quantity(float(q), ureg.dimensionless)
+    try:
+        return float(q.to(dst).magnitude)
+    except pint.errors.DimensionalityError as e:
+        raise ValueError(f"'{text}' is not a quantity of {dst.dimensionality}") from e
+
+
+def kelvin_to_celsius(t):
+    return np.asarray(t) - 273.15
