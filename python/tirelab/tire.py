@@ -10,11 +10,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Literal
 
+import numpy as np
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
 from .errors import ParameterError
-from .units import quantity_to_si
+from .units import quantity_to_si, to_si
 
 LAYERS = ("tread_surface", "tread_core", "tread_base", "belt", "plies", "inner_liner")
 MECHANISMS = ("friction", "strain_energy_loss", "road_conduction", "outside_convection", "inside_convection")
@@ -49,8 +50,9 @@ class PropertyTable(_Spec):
     points: list[tuple[float, float]] = Field(min_length=1)
 
     def to_core(self, si_unit: str) -> dict:
-        t = [quantity_to_si(f"{p[0]} {self.temperature_unit}", "K") for p in self.points]
-        v = [quantity_to_si(f"{p[1]} {self.unit}", si_unit) for p in self.points]
+        pts = np.asarray(self.points, dtype=float)
+        t = to_si(pts[:, 0], self.temperature_unit, "K").tolist()
+        v = to_si(pts[:, 1], self.unit, si_unit).tolist()
         if any(b <= a for a, b in zip(t, t[1:])):
             raise ValueError("temperatures must increase strictly")
         if any(x <= 0 for x in v):

@@ -9,7 +9,7 @@ pub mod exposure;
 pub mod material;
 pub mod patch;
 pub mod solver;
-mod tridiag;
+
 
 pub use config::ThermalConfig;
 pub use solver::{Inputs, Outputs, Sample, ThermalModel};

@@ -12,6 +12,17 @@ pub struct PropertyTable {
     pub value: Vec<f64>,
 }
 
+/// Index of the table segment holding `x` (tables here are short, so a
+/// forward scan beats a binary search); the caller handles the ends.
+#[inline]
+fn segment(xs: &[f64], x: f64) -> usize {
+    let mut i = 0;
+    while i + 2 < xs.len() && xs[i + 1] <= x {
+        i += 1;
+    }
+    i
+}
+
 impl PropertyTable {
     pub fn constant(value: f64) -> Self {
         Self { temperature: vec![293.15], value: vec![value] }
@@ -42,7 +53,7 @@ impl PropertyTable {
         if t >= ts[n - 1] {
             return vs[n - 1];
         }
-        let i = ts.partition_point(|&x| x <= t) - 1;
+        let i = segment(ts, t);
         vs[i] + (vs[i + 1] - vs[i]) * (t - ts[i]) / (ts[i + 1] - ts[i])
     }
 }
@@ -65,72 +76,108 @@ impl Material {
     }
 }
 
-/// Volumetric enthalpy h(T) = rho * integral of c from T0 (the first table
-/// point), exact for a piecewise-linear c(T), and its inverse. Storing
-/// enthalpy rather than temperature makes the solver conserve energy to
-/// round-off even though c depends on T.
+/// A piecewise-linear function with its slopes precomputed (no division
+/// when evaluated), constant beyond the ends.
+#[derive(Debug, Clone)]
+struct Linear {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    slope: Vec<f64>,
+}
+
+impl Linear {
+    fn new(x: &[f64], y: &[f64], scale: f64) -> Self {
+        let y: Vec<f64> = y.iter().map(|v| v * scale).collect();
+        let slope = (0..x.len()).map(|i| if i + 1 < x.len() { (y[i + 1] - y[i]) / (x[i + 1] - x[i]) } else { 0.0 }).collect();
+        Self { x: x.to_vec(), y, slope }
+    }
+
+    /// Segment index and offset into it; offset 0 beyond the ends.
+    #[inline]
+    fn locate(&self, t: f64) -> (usize, f64) {
+        let n = self.x.len();
+        if t <= self.x[0] {
+            return (0, 0.0);
+        }
+        if t >= self.x[n - 1] {
+            return (n - 1, 0.0);
+        }
+        let i = segment(&self.x, t);
+        (i, t - self.x[i])
+    }
+
+    #[inline]
+    fn at(&self, t: f64) -> f64 {
+        let (i, tau) = self.locate(t);
+        self.y[i] + self.slope[i] * tau
+    }
+}
+
+/// A material as the solver uses it: volumetric heat capacity rho*c(T),
+/// conductivity k(T), and volumetric enthalpy h(T) = integral of rho*c from
+/// the first table point, exact for piecewise-linear c(T), with its inverse.
+/// Storing enthalpy rather than temperature makes the solver conserve energy
+/// to round-off even though c depends on T.
 #[derive(Debug, Clone)]
 pub struct Enthalpy {
-    rho: f64,
-    t: Vec<f64>,
-    c: Vec<f64>,
+    cap: Linear,
+    cond: Linear,
     h: Vec<f64>,
 }
 
 impl Enthalpy {
     pub fn new(m: &Material) -> Self {
-        let (t, c) = (m.specific_heat.temperature.clone(), m.specific_heat.value.clone());
-        let mut h = vec![0.0; t.len()];
-        for i in 1..t.len() {
-            h[i] = h[i - 1] + m.density * 0.5 * (c[i - 1] + c[i]) * (t[i] - t[i - 1]);
+        let cap = Linear::new(&m.specific_heat.temperature, &m.specific_heat.value, m.density);
+        let cond = Linear::new(&m.conductivity.temperature, &m.conductivity.value, 1.0);
+        let mut h = vec![0.0; cap.x.len()];
+        for i in 1..h.len() {
+            h[i] = h[i - 1] + 0.5 * (cap.y[i - 1] + cap.y[i]) * (cap.x[i] - cap.x[i - 1]);
         }
-        Self { rho: m.density, t, c, h }
+        Self { cap, cond, h }
     }
 
     /// Volumetric heat capacity rho*c(T), J/(m^3 K).
     #[inline]
     pub fn capacity(&self, temp: f64) -> f64 {
-        let n = self.t.len();
-        if temp <= self.t[0] {
-            return self.rho * self.c[0];
-        }
-        if temp >= self.t[n - 1] {
-            return self.rho * self.c[n - 1];
-        }
-        let i = self.t.partition_point(|&x| x <= temp) - 1;
-        self.rho * (self.c[i] + (self.c[i + 1] - self.c[i]) * (temp - self.t[i]) / (self.t[i + 1] - self.t[i]))
+        self.cap.at(temp)
+    }
+
+    /// Thermal conductivity k(T), W/(m K).
+    #[inline]
+    pub fn conductivity(&self, temp: f64) -> f64 {
+        self.cond.at(temp)
     }
 
     /// h(T), J/m^3.
     pub fn enthalpy(&self, temp: f64) -> f64 {
-        let n = self.t.len();
-        if temp <= self.t[0] {
-            return self.rho * self.c[0] * (temp - self.t[0]);
+        let c = &self.cap;
+        let n = c.x.len();
+        if temp <= c.x[0] {
+            return c.y[0] * (temp - c.x[0]);
         }
-        if temp >= self.t[n - 1] {
-            return self.h[n - 1] + self.rho * self.c[n - 1] * (temp - self.t[n - 1]);
+        if temp >= c.x[n - 1] {
+            return self.h[n - 1] + c.y[n - 1] * (temp - c.x[n - 1]);
         }
-        let i = self.t.partition_point(|&x| x <= temp) - 1;
-        let tau = temp - self.t[i];
-        let slope = (self.c[i + 1] - self.c[i]) / (self.t[i + 1] - self.t[i]);
-        self.h[i] + self.rho * (self.c[i] * tau + 0.5 * slope * tau * tau)
+        let (i, tau) = c.locate(temp);
+        self.h[i] + c.y[i] * tau + 0.5 * c.slope[i] * tau * tau
     }
 
     /// T(h), the inverse of `enthalpy`.
+    #[inline]
     pub fn temperature(&self, h: f64) -> f64 {
-        let n = self.t.len();
+        let c = &self.cap;
+        let n = c.x.len();
         if h <= 0.0 {
-            return self.t[0] + h / (self.rho * self.c[0]);
+            return c.x[0] + h / c.y[0];
         }
         if h >= self.h[n - 1] {
-            return self.t[n - 1] + (h - self.h[n - 1]) / (self.rho * self.c[n - 1]);
+            return c.x[n - 1] + (h - self.h[n - 1]) / c.y[n - 1];
         }
-        let i = self.h.partition_point(|&x| x <= h) - 1;
-        let dh = (h - self.h[i]) / self.rho;
-        let slope = (self.c[i + 1] - self.c[i]) / (self.t[i + 1] - self.t[i]);
-        // Root of c_i*tau + slope*tau^2/2 = dh, in the form without cancellation.
-        let tau = 2.0 * dh / (self.c[i] + (self.c[i] * self.c[i] + 2.0 * slope * dh).sqrt());
-        self.t[i] + tau
+        let i = segment(&self.h, h);
+        let dh = h - self.h[i];
+        // Root of y_i*tau + slope*tau^2/2 = dh, in the form without cancellation.
+        let tau = 2.0 * dh / (c.y[i] + (c.y[i] * c.y[i] + 2.0 * c.slope[i] * dh).sqrt());
+        c.x[i] + tau
     }
 }
 
@@ -163,6 +210,7 @@ mod tests {
             let d = 1e-4;
             let dh = (e.enthalpy(t + d) - e.enthalpy(t - d)) / (2.0 * d);
             assert!((dh - e.capacity(t)).abs() / dh < 1e-6);
+            assert!((e.conductivity(t) - 0.25).abs() < 1e-15);
         }
     }
 

@@ -15,7 +15,7 @@ use crate::config::{OutsideConvection, ThermalConfig};
 use crate::convection::cylinder_h;
 use crate::exposure::sector_overlaps;
 use crate::material::Enthalpy;
-use crate::{tridiag, ConfigError, StepError, N_LAYERS};
+use crate::{ConfigError, StepError, N_LAYERS};
 
 /// Gas constant of dry air, J/(kg K), and its cv.
 const R_AIR: f64 = 287.05;
@@ -44,20 +44,40 @@ pub struct Inputs<'a> {
 }
 
 impl Inputs<'_> {
-    /// Linear interpolation at time `t` (held at the ends); `cursor` speeds up
-    /// monotone queries.
-    fn at(&self, t: f64, cursor: &mut usize) -> Sample {
+    /// Mean of each channel over [a, b] (the piecewise-linear signal,
+    /// held beyond the ends), so a step longer than the sampling interval
+    /// sees every sample; `cursor` makes monotone queries cheap.
+    fn mean(&self, a: f64, b: f64, cursor: &mut usize) -> Sample {
         let ts = self.t;
         let n = ts.len();
-        while *cursor + 2 < n && ts[*cursor + 1] <= t {
+        let mut acc = [0.0; 11];
+        let mut add = |i: usize, w: f64| {
+            for (s, ch) in acc.iter_mut().zip(&self.channels) {
+                *s += w * ch[i];
+            }
+        };
+        // Held before the first and after the last sample.
+        if a < ts[0] {
+            add(0, ts[0].min(b) - a);
+        }
+        if b > ts[n - 1] {
+            add(n - 1, b - ts[n - 1].max(a));
+        }
+        while *cursor + 2 < n && ts[*cursor + 1] <= a {
             *cursor += 1;
         }
-        let i = *cursor;
-        let w = if n < 2 { 0.0 } else { ((t - ts[i]) / (ts[i + 1] - ts[i])).clamp(0.0, 1.0) };
-        let v = |c: usize| {
-            let x = self.channels[c];
-            if n < 2 { x[0] } else { x[i] + w * (x[i + 1] - x[i]) }
-        };
+        let mut i = *cursor;
+        while i + 1 < n && ts[i] < b {
+            let (lo, hi) = (a.max(ts[i]), b.min(ts[i + 1]));
+            if hi > lo {
+                let frac = (0.5 * (lo + hi) - ts[i]) / (ts[i + 1] - ts[i]);
+                add(i, (hi - lo) * (1.0 - frac));
+                add(i + 1, (hi - lo) * frac);
+            }
+            i += 1;
+        }
+        let inv = 1.0 / (b - a);
+        let v = |c: usize| acc[c] * inv;
         Sample {
             fz: v(0),
             fx: v(1),
@@ -131,14 +151,24 @@ pub struct ThermalModel {
     temp: Vec<f64>,
     // Work arrays, allocated once.
     cap: Vec<f64>,
-    cond: Vec<f64>,
+    /// 1/k per cell, and the lateral + circumferential heat flow into it, W.
+    rcond: Vec<f64>,
+    flux: Vec<f64>,
     lin: Vec<f64>,
-    ta: Vec<f64>,
-    tb: Vec<f64>,
-    tc: Vec<f64>,
-    td: Vec<f64>,
-    tu: Vec<f64>,
-    ts: Vec<f64>,
+    /// Radial conductance of the face above each node (one extra row below),
+    /// Thomas coefficients and the boundary terms of the row being eliminated.
+    g_face: Vec<f64>,
+    cp: Vec<f64>,
+    ex_diag: Vec<f64>,
+    ex_rhs: Vec<f64>,
+    zeros: Vec<f64>,
+    qbuf: Vec<f64>,
+    /// Per column (rib, sector): top-face area, share of the patch, road and air conductances.
+    col_area: Vec<f64>,
+    col_inv_area: Vec<f64>,
+    col_weight: Vec<f64>,
+    col_road: Vec<f64>,
+    col_out: Vec<f64>,
     overlap_s: Vec<f64>,
     share_y: Vec<f64>,
     air_mass: f64,
@@ -187,11 +217,11 @@ impl ThermalModel {
         let n = ny * ns * nz;
         let mut h = vec![0.0; n];
         for (i, hv) in h.iter_mut().enumerate() {
-            *hv = materials[node_layer[i % nz]].enthalpy(cfg.initial_temperature);
+            *hv = materials[node_layer[i / (ny * ns)]].enthalpy(cfg.initial_temperature);
         }
         let a = &cfg.inner_air;
         let air_mass = a.set_pressure_abs * a.volume / (R_AIR * a.set_temperature);
-        let m = nz.max(ny).max(ns);
+        let cfg_dy = cfg.rib_widths.clone();
         let mut model = Self {
             dx: circumference / ns as f64,
             dy: cfg.rib_widths.clone(),
@@ -210,14 +240,20 @@ impl ThermalModel {
             layer_thickness,
             h,
             cap: vec![0.0; n],
-            cond: vec![0.0; n],
+            rcond: vec![0.0; n],
+            flux: vec![0.0; n],
             lin: vec![0.0; n],
-            ta: vec![0.0; m],
-            tb: vec![0.0; m],
-            tc: vec![0.0; m],
-            td: vec![0.0; m],
-            tu: vec![0.0; m],
-            ts: vec![0.0; m],
+            g_face: vec![0.0; n + ny * ns],
+            cp: vec![0.0; n],
+            ex_diag: vec![0.0; ny * ns],
+            ex_rhs: vec![0.0; ny * ns],
+            zeros: vec![0.0; ny * ns],
+            qbuf: vec![0.0; ns],
+            col_area: (0..ny * ns).map(|c| circumference / ns as f64 * cfg_dy[c / ns]).collect(),
+            col_inv_area: (0..ny * ns).map(|c| ns as f64 / (circumference * cfg_dy[c / ns])).collect(),
+            col_weight: vec![0.0; ny * ns],
+            col_road: vec![0.0; ny * ns],
+            col_out: vec![0.0; ny * ns],
             overlap_s: vec![0.0; ns],
             share_y: vec![0.0; ny],
             air_mass,
@@ -227,13 +263,44 @@ impl ThermalModel {
             stored0: 0.0,
             last_patch: [0.0; 4],
         };
+        let limit = model.explicit_dt_limit();
+        if model.cfg.dt > limit {
+            return Err(ConfigError::new("dt", &format!(
+                "{} s exceeds the stability limit {limit:.4} s of lateral/circumferential conduction \
+                 (use fewer ribs or sectors, or a smaller dt)", model.cfg.dt)));
+        }
         model.stored0 = model.stored_energy();
         Ok(model)
     }
 
+    /// Largest dt for which the explicit lateral and circumferential fluxes
+    /// keep every cell a convex mix of its neighbours (no new extrema), with
+    /// the lowest heat capacity and highest conductivity of each material.
+    pub fn explicit_dt_limit(&self) -> f64 {
+        let mut limit = f64::INFINITY;
+        for (layer, l) in self.cfg.layers.iter().enumerate() {
+            let m = &l.material;
+            let c_min = m.density * m.specific_heat.value.iter().cloned().fold(f64::INFINITY, f64::min);
+            let k_max = m.conductivity.value.iter().cloned().fold(0.0, f64::max);
+            let _ = layer;
+            let dy_min = self.dy.iter().cloned().fold(f64::INFINITY, f64::min);
+            let mut rate = 0.0;
+            if self.ny > 1 {
+                rate += 2.0 / (dy_min * dy_min);
+            }
+            if self.ns > 1 {
+                rate += 2.0 / (self.dx * self.dx);
+            }
+            if rate > 0.0 {
+                limit = limit.min(c_min / (k_max * rate));
+            }
+        }
+        limit
+    }
+
     #[inline]
     fn idx(&self, j: usize, s: usize, k: usize) -> usize {
-        (j * self.ns + s) * self.nz + k
+        k * self.ny * self.ns + j * self.ns + s
     }
 
     fn cell_volume(&self, j: usize, k: usize) -> f64 {
@@ -265,9 +332,15 @@ impl ThermalModel {
         (self.ny, self.ns, self.nz)
     }
 
-    /// Cell temperatures, K, index (rib, sector, node).
-    pub fn temperatures(&self) -> &[f64] {
-        &self.temp
+    /// Cell temperatures, K, ordered (rib, sector, node).
+    pub fn temperatures(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.temp.len());
+        for j in 0..self.ny {
+            for s in 0..self.ns {
+                out.extend((0..self.nz).map(|k| self.temp[self.idx(j, s, k)]));
+            }
+        }
+        out
     }
 
     /// Depth of each radial node centre below the tread surface, m.
@@ -394,116 +467,157 @@ impl ThermalModel {
         let h_road = self.cfg.road_conduction.as_ref().map_or(0.0, |r| r.conductance);
         let h_in = self.cfg.inside_convection.as_ref().map_or(0.0, |c| c.h0 + c.h1 * u.vx.abs().powf(c.exponent));
 
-        // Properties at the start of the step; cap is the volumetric heat capacity.
-        for i in 0..self.temp.len() {
-            let layer = self.node_layer[i % nz];
-            self.cap[i] = self.materials[layer].capacity(self.temp[i]);
-            self.cond[i] = self.cfg.layers[layer].material.conductivity.at(self.temp[i]);
-        }
-
-        // Radial sweep, with all sources and boundary exchanges.
-        let t_air_inner = self.air_temperature;
-        let mut q_inner = 0.0; // W from the inner air into the liner, summed over columns
-        let mut e_step = [0.0; 4]; // friction, sel, road, outside convection (W)
+        // Per-column contact: share of the patch (sources) and contact fraction
+        // of the top face (road conduction instead of outside convection).
+        let ncol = ny * ns;
         let inv_l = 1.0 / patch_length;
         for j in 0..ny {
             for s in 0..ns {
-                let base = self.idx(j, s, 0);
-                let area = self.dx * self.dy[j];
-                let weight = self.share_y[j] * self.overlap_s[s] * inv_l; // share of the patch over this column
-                let contact = (area_density * self.share_y[j] * patch_width * self.overlap_s[s] / area).min(1.0);
-                let g_road = h_road * contact * area;
-                let g_out = h_out * (1.0 - contact) * area;
-                let g_in = h_in * area;
-                e_step[0] += friction_power * weight;
-                for k in 0..nz {
-                    let i = base + k;
-                    let c = self.cap[i] * area * self.dz[k] / dt;
-                    let layer = self.node_layer[k];
-                    let sel = sel_power * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer] * weight;
-                    e_step[1] += sel;
-                    let src = sel + if k == 0 { friction_power * weight } else { 0.0 };
-                    let g_up = if k > 0 { area / (0.5 * self.dz[k - 1] / self.cond[i - 1] + 0.5 * self.dz[k] / self.cond[i]) } else { 0.0 };
-                    let g_dn = if k + 1 < nz { area / (0.5 * self.dz[k] / self.cond[i] + 0.5 * self.dz[k + 1] / self.cond[i + 1]) } else { 0.0 };
-                    self.ta[k] = -g_up;
-                    self.tc[k] = -g_dn;
-                    self.tb[k] = c + g_up + g_dn;
-                    self.td[k] = c * self.temp[i] + src;
-                    if k == 0 {
-                        self.tb[k] += g_road + g_out;
-                        self.td[k] += g_road * u.t_track + g_out * u.t_air;
-                    }
-                    if k + 1 == nz {
-                        self.tb[k] += g_in;
-                        self.td[k] += g_in * t_air_inner;
-                    }
-                }
-                tridiag::solve(&self.ta[..nz], &self.tb[..nz], &self.tc[..nz], &mut self.td[..nz], &mut self.ts);
-                self.lin[base..base + nz].copy_from_slice(&self.td[..nz]);
-                e_step[2] += g_road * (u.t_track - self.td[0]);
-                e_step[3] += g_out * (u.t_air - self.td[0]);
-                q_inner += g_in * (t_air_inner - self.td[nz - 1]);
+                let c = j * ns + s;
+                let overlap = self.share_y[j] * self.overlap_s[s];
+                self.col_weight[c] = overlap * inv_l;
+                let contact = (area_density * patch_width * overlap / self.col_area[c]).min(1.0);
+                self.col_road[c] = h_road * contact * self.col_area[c];
+                self.col_out[c] = h_out * (1.0 - contact) * self.col_area[c];
             }
         }
 
-        // Lateral sweep across the ribs, per sector and node.
-        if ny > 1 {
-            for s in 0..ns {
-                for k in 0..nz {
-                    for j in 0..ny {
-                        let i = self.idx(j, s, k);
-                        let c = self.cap[i] * self.dx * self.dy[j] * self.dz[k] / dt;
-                        let face = self.dx * self.dz[k];
-                        let g_l = if j > 0 { let o = self.idx(j - 1, s, k); face / (0.5 * self.dy[j - 1] / self.cond[o] + 0.5 * self.dy[j] / self.cond[i]) } else { 0.0 };
-                        let g_r = if j + 1 < ny { let o = self.idx(j + 1, s, k); face / (0.5 * self.dy[j] / self.cond[i] + 0.5 * self.dy[j + 1] / self.cond[o]) } else { 0.0 };
-                        self.ta[j] = -g_l;
-                        self.tc[j] = -g_r;
-                        self.tb[j] = c + g_l + g_r;
-                        self.td[j] = c * self.lin[i];
-                    }
-                    tridiag::solve(&self.ta[..ny], &self.tb[..ny], &self.tc[..ny], &mut self.td[..ny], &mut self.ts);
-                    for j in 0..ny {
-                        let i = self.idx(j, s, k);
-                        self.lin[i] = self.td[j];
-                    }
-                }
+        // Properties at the start of the step (node-major: row k holds every column).
+        for k in 0..nz {
+            let layer = self.node_layer[k];
+            let mat = &self.materials[layer];
+            let row = k * ncol..(k + 1) * ncol;
+            for ((t, cap), rc) in self.temp[row.clone()].iter().zip(&mut self.cap[row.clone()]).zip(&mut self.rcond[row]) {
+                *cap = mat.capacity(*t);
+                *rc = 1.0 / mat.conductivity(*t);
+            }
+        }
+        // Radial conductance of the face above each node (zero at the tread
+        // surface and below the liner, where the boundary terms act instead).
+        self.g_face[..ncol].iter_mut().for_each(|g| *g = 0.0);
+        self.g_face[nz * ncol..].iter_mut().for_each(|g| *g = 0.0);
+        for k in 1..nz {
+            let (dz0, dz1) = (0.5 * self.dz[k - 1], 0.5 * self.dz[k]);
+            let (above, below) = self.rcond.split_at(k * ncol);
+            let above = &above[(k - 1) * ncol..];
+            for (((g, a), r0), r1) in self.g_face[k * ncol..(k + 1) * ncol].iter_mut().zip(&self.col_area).zip(above).zip(&below[..ncol]) {
+                *g = a / (dz0 * r0 + dz1 * r1);
             }
         }
 
-        // Circumferential sweep around the tire (cyclic), per rib and node.
-        if ns > 1 {
+        // Radial sweep: backward Euler with all sources and boundary exchanges,
+        // a Thomas solve run across all columns at once (forward then back).
+        let t_air_inner = self.air_temperature;
+        for k in 0..nz {
+            let layer = self.node_layer[k];
+            let sel_k = sel_power * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer];
+            let src_k = sel_k + if k == 0 { friction_power } else { 0.0 };
+            let cap_k = self.dz[k] / dt;
+            // Boundary exchanges of this row: road and outside air on top, inner air below.
+            let boundary = k == 0 || k + 1 == nz;
+            if boundary {
+                let (top, bottom) = (if k == 0 { 1.0 } else { 0.0 }, if k + 1 == nz { h_in } else { 0.0 });
+                for c in 0..ncol {
+                    let g_in = bottom * self.col_area[c];
+                    self.ex_diag[c] = top * (self.col_road[c] + self.col_out[c]) + g_in;
+                    self.ex_rhs[c] = top * (self.col_road[c] * u.t_track + self.col_out[c] * u.t_air) + g_in * t_air_inner;
+                }
+            }
+            let (ex_diag, ex_rhs) = if boundary { (&self.ex_diag, &self.ex_rhs) } else { (&self.zeros, &self.zeros) };
+            let row = k * ncol..(k + 1) * ncol;
+            let (cp_prev, cp_row) = self.cp.split_at_mut(k * ncol);
+            let (lin_prev, lin_row) = self.lin.split_at_mut(k * ncol);
+            let (cp_prev, lin_prev) = if k > 0 {
+                (&cp_prev[(k - 1) * ncol..], &lin_prev[(k - 1) * ncol..])
+            } else {
+                (&self.zeros[..], &self.zeros[..])
+            };
+            let g_up = &self.g_face[row.clone()];
+            let g_dn = &self.g_face[(k + 1) * ncol..(k + 2) * ncol];
+            let it = cp_row[..ncol].iter_mut().zip(&mut lin_row[..ncol])
+                .zip(self.cap[row.clone()].iter().zip(&self.temp[row]))
+                .zip(self.col_area.iter().zip(&self.col_weight))
+                .zip(g_up.iter().zip(g_dn))
+                .zip(cp_prev.iter().zip(lin_prev))
+                .zip(ex_diag.iter().zip(ex_rhs));
+            for ((((((cp, lin), (cap, temp)), (area, weight)), (gu, gd)), (cpp, linp)), (exd, exr)) in it {
+                let cc = cap * area * cap_k;
+                let beta = cc + gu + gd + exd - gu * cpp;
+                let inv = 1.0 / beta;
+                *cp = -gd * inv;
+                *lin = (cc * temp + src_k * weight + exr + gu * linp) * inv;
+            }
+        }
+        for k in (0..nz.saturating_sub(1)).rev() {
+            let (head, tail) = self.lin.split_at_mut((k + 1) * ncol);
+            for ((x, cp), below) in head[k * ncol..].iter_mut().zip(&self.cp[k * ncol..(k + 1) * ncol]).zip(&tail[..ncol]) {
+                *x -= cp * below;
+            }
+        }
+        let mut e_step = [0.0; 4]; // friction, sel, road, outside convection (W)
+        let weight_sum: f64 = self.col_weight.iter().sum();
+        e_step[0] = friction_power * weight_sum;
+        e_step[1] = sel_power * weight_sum * self.sel_weights.iter().sum::<f64>();
+        let mut q_inner = 0.0; // W from the inner air into the liner
+        let bottom = (nz - 1) * ncol;
+        for c in 0..ncol {
+            e_step[2] += self.col_road[c] * (u.t_track - self.lin[c]);
+            e_step[3] += self.col_out[c] * (u.t_air - self.lin[c]);
+            q_inner += h_in * self.col_area[c] * (t_air_inner - self.lin[bottom + c]);
+        }
+
+        // Lateral and circumferential conduction: explicit face fluxes from the
+        // radially updated field (stable for dt below the limit checked in `new`;
+        // each face flux leaves one cell and enters the other, so energy is exact).
+        self.flux.iter_mut().for_each(|q| *q = 0.0);
+        for k in 0..nz {
+            let row = k * ncol..(k + 1) * ncol;
+            let (t, rc, fl) = (&self.lin[row.clone()], &self.rcond[row.clone()], &mut self.flux[row]);
             for j in 0..ny {
-                for k in 0..nz {
-                    let face = self.dy[j] * self.dz[k];
-                    for s in 0..ns {
-                        let i = self.idx(j, s, k);
-                        let o = self.idx(j, (s + 1) % ns, k);
-                        let c = self.cap[i] * self.dx * self.dy[j] * self.dz[k] / dt;
-                        // Conductance to the next sector; the previous one is filled by symmetry below.
-                        let g = face / (0.5 * self.dx / self.cond[i] + 0.5 * self.dx / self.cond[o]);
-                        self.tc[s] = -g;
-                        self.tb[s] = c + g;
-                        self.td[s] = c * self.lin[i];
+                let cells = j * ns..(j + 1) * ns;
+                if j + 1 < ny {
+                    let face = self.dx * self.dz[k];
+                    let (hy0, hy1) = (0.5 * self.dy[j], 0.5 * self.dy[j + 1]);
+                    let (left, right) = fl.split_at_mut((j + 1) * ns);
+                    let it = left[cells.clone()].iter_mut().zip(&mut right[..ns])
+                        .zip(t[cells.clone()].iter().zip(&t[(j + 1) * ns..(j + 2) * ns]))
+                        .zip(rc[cells.clone()].iter().zip(&rc[(j + 1) * ns..(j + 2) * ns]));
+                    for (((fa, fb), (ta, tb)), (ra, rb)) in it {
+                        let q = face / (hy0 * ra + hy1 * rb) * (ta - tb);
+                        *fa -= q;
+                        *fb += q;
                     }
+                }
+                if ns > 1 {
+                    // Face s carries heat from sector s to s+1 (the last one wraps to 0).
+                    let g0 = self.dy[j] * self.dz[k] / (0.5 * self.dx);
+                    let (tr, rr) = (&t[cells.clone()], &rc[cells.clone()]);
+                    let q = &mut self.qbuf[..ns];
                     for s in 0..ns {
-                        let prev = (s + ns - 1) % ns;
-                        self.ta[s] = self.tc[prev];
-                        self.tb[s] -= self.tc[prev];
+                        let o = if s + 1 < ns { s + 1 } else { 0 };
+                        q[s] = g0 / (rr[s] + rr[o]) * (tr[s] - tr[o]);
                     }
-                    tridiag::solve_cyclic(&self.ta[..ns], &mut self.tb[..ns], &self.tc[..ns], &mut self.td[..ns], &mut self.tu[..ns], &mut self.ts);
-                    for s in 0..ns {
-                        let i = self.idx(j, s, k);
-                        self.lin[i] = self.td[s];
+                    let f = &mut fl[cells];
+                    f[0] += q[ns - 1] - q[0];
+                    for s in 1..ns {
+                        f[s] += q[s - 1] - q[s];
                     }
                 }
             }
         }
 
         // Enthalpy takes exactly the solved heat; temperature follows from it.
-        for i in 0..self.temp.len() {
-            let layer = self.node_layer[i % nz];
-            self.h[i] += self.cap[i] * (self.lin[i] - self.temp[i]);
-            self.temp[i] = self.materials[layer].temperature(self.h[i]);
+        for k in 0..nz {
+            let mat = &self.materials[self.node_layer[k]];
+            let flux_k = dt / self.dz[k];
+            let row = k * ncol..(k + 1) * ncol;
+            let it = self.h[row.clone()].iter_mut().zip(&mut self.temp[row.clone()])
+                .zip(self.cap[row.clone()].iter().zip(&self.lin[row.clone()]))
+                .zip(self.flux[row].iter().zip(&self.col_inv_area));
+            for (((h, t), (cap, lin)), (q, inv_area)) in it {
+                *h += cap * (lin - *t) + q * flux_k * inv_area;
+                *t = mat.temperature(*h);
+            }
         }
 
         // Inner air: lumped energy balance; heat leaving it is what entered the liner.
@@ -536,7 +650,7 @@ impl ThermalModel {
             self.record(out);
         }
         for n in 1..=n_steps {
-            let u = inputs.at(self.time + 0.5 * self.cfg.dt, &mut cursor);
+            let u = inputs.mean(self.time, self.time + self.cfg.dt, &mut cursor);
             self.step(&u)?;
             if n % every == 0 {
                 self.record(out);
@@ -584,5 +698,25 @@ impl ThermalModel {
         out.inner_air_pressure.push(self.inner_air_pressure());
         out.energy.extend(self.energy().as_array());
         out.patch.extend(self.last_patch);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_mean_of_inputs_integrates_the_linear_signal() {
+        let t = [0.0, 1.0, 2.0];
+        let x = [0.0, 2.0, 2.0];
+        let c = [&x[..]; 11];
+        let inputs = Inputs { t: &t, channels: c };
+        let mut cur = 0;
+        // mean over [0.5, 1.5]: (1.5*0.5 + 2*0.5)... = (0.5*(1+2)/2 + 0.5*2) = 1.75
+        assert!((inputs.mean(0.5, 1.5, &mut cur).fz - 1.75).abs() < 1e-12);
+        // held beyond the end
+        assert!((inputs.mean(2.0, 3.0, &mut cur).fx - 2.0).abs() < 1e-12);
+        let mut cur = 0;
+        assert!((inputs.mean(-1.0, 0.0, &mut cur).fy - 0.0).abs() < 1e-12);
     }
 }

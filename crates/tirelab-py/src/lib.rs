@@ -89,7 +89,7 @@ impl ThermalStepper {
     /// Cell temperatures, K, shape (ribs, sectors, nodes).
     fn temperatures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (ny, ns, nz) = self.model.shape();
-        let a = PyArray1::from_slice(py, self.model.temperatures());
+        let a = PyArray1::from_vec(py, self.model.temperatures());
         Ok(a.reshape([ny, ns, nz])?.into_any())
     }
 

@@ -1,0 +1,65 @@
+"""Figures of a thermal result (matplotlib, imported only when plotting)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .tire import LAYERS  # noqa: E402
+
+
+def temperatures(result, path=None):
+    """Layer temperatures over time, the compound window as a band."""
+    c = result.channels
+    w = result.tire.spec.window
+    fig, (ax, axp) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True, height_ratios=(3, 1))
+    ax.axhspan(w.lower - 273.15, w.upper - 273.15, color="tab:green", alpha=0.12, label="window (tread core)")
+    ax.axhline(w.optimum - 273.15, color="tab:green", lw=0.8, ls="--")
+    for name in [f"T_{l}" for l in LAYERS] + ["T_inner_air"]:
+        ax.plot(c.index, c[name] - 273.15, label=name.removeprefix("T_").replace("_", " "),
+                lw=1.6 if name == "T_tread_core" else 1.0)
+    ax.set_ylabel("temperature [degC]")
+    ax.set_title(f"{result.tire.name}: layer temperatures ({result.settings['mode']}, {result.settings['ribs']} ribs)")
+    ax.legend(ncol=4, fontsize=8, loc="upper left")
+    ax.grid(alpha=0.3)
+    axp.plot(c.index, c["p_inner_air_gauge"] / 1e5, color="k", lw=1)
+    axp.set_ylabel("p inner air\n(gauge) [bar]")
+    axp.set_xlabel("t [s]")
+    axp.grid(alpha=0.3)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def cross_section(result, instants=None, path=None):
+    """Rib x layer temperature maps at chosen instants (default: when the
+    tread core is hottest, and the end)."""
+    f = result.field
+    if instants is None:
+        hottest = float(result.channels["T_tread_core"].idxmax())
+        instants = sorted({hottest, float(f.t[-1])})
+    instants = list(np.atleast_1d(instants))
+    fig, axes = plt.subplots(1, len(instants), figsize=(4.8 * len(instants), 3.8), squeeze=False)
+    vmin, vmax = float(f.min()) - 273.15, float(f.max()) - 273.15
+    for ax, t in zip(axes[0], instants):
+        snap = f.sel(t=t, method="nearest")
+        y = snap.y.to_numpy() * 1e3
+        im = ax.pcolormesh(y, np.arange(len(LAYERS)), snap.to_numpy().T - 273.15, vmin=vmin, vmax=vmax,
+                           cmap="inferno", shading="nearest")
+        ax.set_yticks(range(len(LAYERS)), [l.replace("_", " ") for l in LAYERS])
+        ax.invert_yaxis()
+        ax.invert_xaxis()  # left shoulder (y > 0) on the left, seen from behind
+        ax.set_xlabel("lateral position y [mm] (left shoulder on the left)")
+        ax.set_title(f"t = {float(snap.t):.1f} s")
+    fig.colorbar(im, ax=axes[0].tolist(), label="temperature [degC]")
+    fig.suptitle(f"{result.tire.name}: cross-section by rib and layer")
+    return _finish(fig, path)
+
+
+def _finish(fig, path):
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return fig

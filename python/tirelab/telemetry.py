@@ -1,0 +1,183 @@
+"""Telemetry in: the tire input channels of Table 2 of the thermoRIDE paper,
+from CSV or Parquet with units in the column names, converted to SI and
+validated (errors name the file, the channel and the row)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .errors import TelemetryError
+from .units import split_label, to_si
+
+#: Input channel -> (SI unit, lowest and highest physically possible value, SI).
+CHANNELS: dict[str, tuple[str, float, float]] = {
+    "t": ("s", -np.inf, np.inf),
+    "Fz": ("N", -50e3, 50e3),
+    "Fx": ("N", -50e3, 50e3),
+    "Fy": ("N", -50e3, 50e3),
+    "vx": ("m/s", -150.0, 150.0),
+    "vy": ("m/s", -150.0, 150.0),
+    "slip_ratio": ("1", -5.0, 5.0),
+    "slip_angle": ("rad", -np.radians(60), np.radians(60)),
+    "omega": ("rad/s", -1500.0, 1500.0),
+    "camber": ("rad", -np.radians(70), np.radians(70)),
+    "T_air": ("K", 233.15, 333.15),
+    "T_track": ("K", 233.15, 363.15),
+}
+INPUTS = tuple(c for c in CHANNELS if c != "t")
+#: Units written to files: SI, except the temperatures race engineers read in degC.
+WRITE_UNITS = {c: ("degC" if c.startswith("T_") else u) for c, (u, _, _) in CHANNELS.items()}
+WRITE_UNITS.update(slip_ratio="-", slip_angle="deg", camber="deg")
+
+
+class Telemetry:
+    """Tire input channels in SI units, one row per sample, time in `t`.
+
+    Build with `Telemetry.read(path)` or `Telemetry.from_dataframe(df)`;
+    `.data` is the SI frame (columns `t Fz Fx Fy vx vy slip_ratio slip_angle
+    omega camber T_air T_track`).
+    """
+
+    def __init__(self, data: pd.DataFrame, source: str = "<dataframe>"):
+        self.data = data
+        self.source = source
+
+    # -- reading -----------------------------------------------------------
+    @classmethod
+    def read(cls, path: str | Path) -> "Telemetry":
+        path = Path(path)
+        if not path.exists():
+            raise TelemetryError(f"{path}: no such file")
+        suffix = path.suffix.lower()
+        try:
+            if suffix == ".csv":
+                df = pd.read_csv(path)
+                return cls.from_dataframe(df, source=str(path), first_line=2)
+            if suffix in (".parquet", ".pq"):
+                import pyarrow.parquet as pq
+
+                table = pq.read_table(path)
+                meta = table.schema.metadata or {}
+                units = None
+                if b"tirelab.units" in meta:
+                    units = json.loads(meta[b"tirelab.units"])
+                else:
+                    units = {f.name: f.metadata[b"unit"].decode() for f in table.schema if f.metadata and b"unit" in f.metadata}
+                return cls.from_dataframe(table.to_pandas(), units=units or None, source=str(path))
+        except TelemetryError:
+            raise
+        except Exception as e:  # a file the readers cannot parse at all
+            raise TelemetryError(f"{path}: cannot read: {e}") from None
+        raise TelemetryError(f"{path}: unknown telemetry format '{suffix}' (use .csv or .parquet)")
+
+    @classmethod
+    def from_dataframe(cls, df: pd.DataFrame, units: dict[str, str] | None = None, source: str = "<dataframe>",
+                       first_line: int | None = None) -> "Telemetry":
+        """Columns named `name[unit]`, or plain names with `units` {name: unit}.
+        Extra columns are ignored. `first_line` is the file line of row 0,
+        for messages."""
+
+        def where(row: int) -> str:
+            return f"row {row}" + (f" (line {row + first_line})" if first_line is not None else "")
+
+        found: dict[str, tuple[str, str]] = {}
+        for col in df.columns:
+            name, unit = split_label(col)
+            if units and name in units and unit is None:
+                unit = units[name]
+            if name in CHANNELS:
+                if name in found:
+                    raise TelemetryError(f"{source}: channel '{name}' appears twice")
+                found[name] = (col, unit)
+        missing = [c for c in CHANNELS if c not in found]
+        if missing:
+            raise TelemetryError(f"{source}: missing channel(s) {', '.join(missing)} (need {' '.join(CHANNELS)})")
+        if len(df) < 2:
+            raise TelemetryError(f"{source}: needs at least two rows, has {len(df)}")
+        si = {}
+        for name, (col, unit) in found.items():
+            si_unit, lo, hi = CHANNELS[name]
+            if unit is None:
+                raise TelemetryError(f"{source}: channel '{name}' has no unit; write it as '{name}[{WRITE_UNITS[name]}]'")
+            raw = pd.to_numeric(df[col], errors="coerce").to_numpy(dtype=float)
+            bad = np.flatnonzero(~np.isfinite(raw))
+            if bad.size:
+                raise TelemetryError(f"{source}: channel '{name}', {where(int(bad[0]))}: not a number ({df[col].iloc[bad[0]]!r})")
+            try:
+                values = to_si(raw, unit, si_unit)
+            except ValueError as e:
+                raise TelemetryError(f"{source}: channel '{name}': {e}") from None
+            out = np.flatnonzero((values < lo) | (values > hi))
+            if out.size:
+                r = int(out[0])
+                raise TelemetryError(
+                    f"{source}: channel '{name}', {where(r)}: {raw[r]:g} {unit} is outside the physical range "
+                    f"[{lo:g}, {hi:g}] {si_unit}")
+            si[name] = values
+        dt = np.diff(si["t"])
+        bad = np.flatnonzero(dt <= 0)
+        if bad.size:
+            r = int(bad[0]) + 1
+            raise TelemetryError(f"{source}: channel 't', {where(r)}: time does not increase ({si['t'][r - 1]:g} then {si['t'][r]:g} s)")
+        return cls(pd.DataFrame(si, columns=list(CHANNELS)), source=source)
+
+    # -- use -----------------------------------------------------------------
+    @property
+    def t(self) -> np.ndarray:
+        return self.data["t"].to_numpy()
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+    def columns_si(self) -> list[np.ndarray]:
+        """The 11 input channels, contiguous float64, in Table 2 order."""
+        return [np.ascontiguousarray(self.data[c].to_numpy(dtype=float)) for c in INPUTS]
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The channels in the units written to files, with `name[unit]` labels."""
+        out = {}
+        for c in CHANNELS:
+            unit = WRITE_UNITS[c]
+            out[f"{c}[{unit}]"] = to_si(self.data[c].to_numpy(), CHANNELS[c][0], "degC" if unit == "degC" else unit)
+        return pd.DataFrame(out)
+
+    def write(self, path: str | Path) -> Path:
+        """CSV or Parquet (units in the names and in the schema metadata),
+        written to a temporary name and then renamed."""
+        path = Path(path)
+        df = self.to_dataframe()
+        suffix = path.suffix.lower()
+        if suffix not in (".csv", ".parquet", ".pq"):
+            raise TelemetryError(f"{path}: unknown telemetry format '{suffix}' (use .csv or .parquet)")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        os.close(fd)
+        try:
+            if suffix == ".csv":
+                df.to_csv(tmp, index=False, float_format="%.9g")
+            else:
+                import pyarrow as pa
+                import pyarrow.parquet as pq
+
+                table = pa.Table.from_pandas(df, preserve_index=False)
+                units = {c: WRITE_UNITS[c] for c in CHANNELS}
+                table = table.replace_schema_metadata({**(table.schema.metadata or {}), b"tirelab.units": json.dumps(units).encode()})
+                pq.write_table(table, tmp)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        return path
+
+    def __len__(self) -> int:
+        return len(self.data)
+
+    def __repr__(self) -> str:
+        return f"Telemetry({self.source!r}, {len(self)} rows, {self.duration:.2f} s)"

@@ -1,0 +1,203 @@
+"""Running the layered thermal model on telemetry, and its results."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from . import _core
+from .errors import ParameterError, SimulationError
+from .metrics import window_summary
+from .telemetry import Telemetry
+from .tire import LAYERS, Tire
+
+OUTPUT_CHANNELS = tuple(f"T_{layer}" for layer in LAYERS) + ("T_inner_air", "p_inner_air")
+DEFAULT_DT = {"averaged": 0.1, "rotating": 0.01}
+
+
+class ThermalResult:
+    """Temperatures of one tire over a run.
+
+    - `channels`: DataFrame indexed by time (s), layer means and inner air, SI
+      (K, absolute Pa), plus `p_inner_air_gauge` and the contact patch size;
+    - `field`: xarray DataArray (t, rib, layer) of rib temperatures, K;
+    - `final`: xarray DataArray (rib, sector, node) of the last state, K;
+    - `energy_balance()`: cumulative energies, J, and the residual.
+    """
+
+    def __init__(self, tire: Tire, telemetry: Telemetry, channels: pd.DataFrame, field: xr.DataArray,
+                 final: xr.DataArray, energy: pd.DataFrame, settings: dict):
+        self.tire, self.telemetry = tire, telemetry
+        self.channels, self.field, self.final = channels, field, final
+        self._energy = energy
+        self.settings = settings
+
+    def energy_balance(self) -> pd.DataFrame:
+        """Cumulative energies since the start, J: stored (tire, plus inner air
+        when modelled), each source and sink (positive into the tire), and the
+        residual = stored - sum of external terms."""
+        return self._energy
+
+    def summary(self) -> dict:
+        """Peak and mean per layer, warm-up time and time in, below and above
+        the compound's window (tread core)."""
+        w = self.tire.spec.window
+        out = {"tire": self.tire.name, "telemetry": self.telemetry.source, **self.settings}
+        out.update(window_summary(self.channels, w.lower, w.optimum, w.upper))
+        e = self._energy.iloc[-1]
+        throughput = float(self._energy.drop(columns=["stored", "residual"]).abs().iloc[-1].sum())
+        out["energy_balance"] = {
+            **{f"{k}[kJ]": round(float(e[k]) / 1e3, 4) for k in self._energy.columns},
+            "relative_residual": float(abs(e["residual"]) / max(throughput, 1e-30)),
+        }
+        return out
+
+    def plot(self, kind: str = "temperatures", instants=None, path=None):
+        """Matplotlib figure: `temperatures` (layers over time with the window
+        band) or `cross_section` (rib x layer heat map at `instants`, s)."""
+        from . import plots
+
+        if kind == "temperatures":
+            return plots.temperatures(self, path)
+        if kind == "cross_section":
+            return plots.cross_section(self, instants, path)
+        raise ParameterError(f"unknown plot kind '{kind}' (temperatures, cross_section)")
+
+    def channels_for_file(self) -> pd.DataFrame:
+        """Channels in the units race engineers read: degC and bar, labelled."""
+        c = self.channels
+        out = {"t[s]": c.index.to_numpy()}
+        for name in OUTPUT_CHANNELS[:-1]:
+            out[f"{name}[degC]"] = c[name].to_numpy() - 273.15
+        out["p_inner_air[bar]"] = c["p_inner_air"].to_numpy() / 1e5
+        out["p_inner_air_gauge[bar]"] = c["p_inner_air_gauge"].to_numpy() / 1e5
+        for name, unit, scale in (("patch_length", "mm", 1e3), ("patch_width", "mm", 1e3), ("patch_area", "cm^2", 1e4),
+                                  ("patch_y_centre", "mm", 1e3)):
+            out[f"{name}[{unit}]"] = c[name].to_numpy() * scale
+        return pd.DataFrame(out)
+
+    def write(self, folder: str | Path, figures: bool = True) -> Path:
+        """channels.csv, channels.parquet, field.nc, energy_balance.csv,
+        summary.json and figures, all in place or none (written to a temporary
+        folder, then moved in)."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(dir=folder, prefix=".tmp-"))
+        try:
+            df = self.channels_for_file()
+            df.to_csv(tmp / "channels.csv", index=False, float_format="%.6g")
+            df.to_parquet(tmp / "channels.parquet", index=False)
+            field = (self.field - 273.15).assign_attrs(units="degC", long_name="rib temperature by layer")
+            ds = xr.Dataset({"T": field, "T_final": (self.final - 273.15).assign_attrs(units="degC")})
+            ds.attrs.update(tire=self.tire.name, telemetry=self.telemetry.source)
+            ds.to_netcdf(tmp / "field.nc")
+            (self._energy / 1e3).add_suffix("[kJ]").rename_axis("t[s]").to_csv(tmp / "energy_balance.csv", float_format="%.9g")
+            (tmp / "summary.json").write_text(json.dumps(self.summary(), indent=2))
+            if figures:
+                self.plot("temperatures", path=tmp / "temperatures.png")
+                self.plot("cross_section", path=tmp / "cross_section.png")
+            for f in tmp.iterdir():
+                os.replace(f, folder / f.name)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+        return folder
+
+
+def simulate_thermal(tire: Tire | str, telemetry: Telemetry | str, *, ribs: int | None = None, sectors: int = 1,
+                     dt: float | None = None, output_interval: float = 0.1, initial_temperature: float | None = None,
+                     inner_air: str = "lumped", progress: bool = False) -> ThermalResult:
+    """Runs the layered thermal model of `tire` on `telemetry`.
+
+    sectors = 1 is the circumferentially averaged model; sectors >= 3
+    resolves the rotating tire. `dt` defaults to 0.1 s averaged and 0.01 s
+    rotating. `initial_temperature` (K) defaults to the air temperature at
+    the start (a cold tire); the inner air starts at the same temperature.
+    `inner_air="fixed"` holds the inner air at that temperature (a test-rig
+    boundary); "lumped" gives it its own energy balance.
+    """
+    tire = Tire.load(tire) if isinstance(tire, (str, Path)) else tire
+    telemetry = Telemetry.read(telemetry) if isinstance(telemetry, (str, Path)) else telemetry
+    mode = "averaged" if sectors == 1 else "rotating"
+    dt = DEFAULT_DT[mode] if dt is None else float(dt)
+    if not (dt > 0 and math.isfinite(dt)):
+        raise ParameterError(f"dt = {dt}: must be positive")
+    if inner_air not in ("lumped", "fixed"):
+        raise ParameterError(f"inner_air = '{inner_air}': use 'lumped' or 'fixed'")
+    t_air0 = float(telemetry.data["T_air"].iloc[0])
+    t0_tire = t_air0 if initial_temperature is None else float(initial_temperature)
+    cfg = tire.core_config(ribs=ribs, sectors=sectors, dt=dt, initial_temperature=t0_tire,
+                           initial_air_temperature=t0_tire)
+    cfg["inner_air"]["fixed_temperature"] = inner_air == "fixed"
+    t = np.ascontiguousarray(telemetry.t)
+    try:
+        stepper = _core.ThermalStepper(json.dumps(cfg), float(t[0]))
+    except ValueError as e:
+        raise ParameterError(f"{tire.where}: {e}") from None
+    n_steps = int(math.floor(telemetry.duration / dt + 1e-9))
+    every = max(1, int(round(output_interval / dt)))
+    cols = telemetry.columns_si()
+    chunk = max(every, int(round(10.0 / dt)) // every * every)  # about 10 s per call, for the progress bar
+    done = 0
+
+    def advance(update=lambda n: None):
+        nonlocal done
+        while done < n_steps:
+            n = min(chunk, n_steps - done)
+            try:
+                stepper.run(t, cols, n, every, reserve_rows=n_steps // every + 1 if done == 0 else 0)
+            except RuntimeError as e:
+                raise SimulationError(f"{telemetry.source}: {e}") from None
+            done += n
+            update(n)
+
+    if progress:
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task(f"{tire.name} {mode}", total=n_steps)
+            advance(lambda n: bar.advance(task, n))
+    else:
+        advance()
+    return _build_result(tire, telemetry, stepper, sectors, dt, mode, inner_air == "fixed")
+
+
+def _build_result(tire, telemetry, stepper, sectors, dt, mode, fixed_air) -> ThermalResult:
+    raw = stepper.take_outputs()
+    n = len(raw["t"])
+    layers = raw["layers"].reshape(n, len(LAYERS))
+    ny = len(stepper.rib_centres())
+    ch = pd.DataFrame(layers, columns=[f"T_{l}" for l in LAYERS], index=pd.Index(raw["t"], name="t"))
+    ch["T_inner_air"] = raw["inner_air_temperature"]
+    ch["p_inner_air"] = raw["inner_air_pressure"]
+    ch["p_inner_air_gauge"] = raw["inner_air_pressure"] - tire.spec.inflation.ambient_pressure
+    patch = raw["patch"].reshape(n, 4)
+    for i, name in enumerate(("patch_length", "patch_width", "patch_area", "patch_y_centre")):
+        ch[name] = patch[:, i]
+    y = stepper.rib_centres()
+    field = xr.DataArray(
+        raw["ribs"].reshape(n, ny, len(LAYERS)), dims=("t", "rib", "layer"),
+        coords={"t": raw["t"], "rib": np.arange(ny), "y": ("rib", y), "layer": list(LAYERS)},
+        attrs={"units": "K", "y": "lateral position on the developed tread, m, positive to the left"},
+    )
+    final = xr.DataArray(
+        stepper.temperatures(), dims=("rib", "sector", "node"),
+        coords={"rib": np.arange(ny), "y": ("rib", y), "sector": np.arange(sectors),
+                "depth": ("node", stepper.node_depths()),
+                "layer": ("node", [LAYERS[i] for i in stepper.node_layers()])},
+        attrs={"units": "K", "t": stepper.time},
+    )
+    energy = pd.DataFrame(raw["energy"].reshape(n, 6), columns=list(_core.ENERGY_TERMS), index=ch.index)
+    external = ["friction", "strain_energy_loss", "road_conduction", "outside_convection"]
+    if fixed_air:  # the inner air is then a reservoir outside the system
+        external.append("inside_convection")
+    energy["residual"] = energy["stored"] - energy[external].sum(axis=1)
+    settings = {"mode": mode, "ribs": ny, "sectors": sectors, "dt[s]": dt}
+    return ThermalResult(tire, telemetry, ch, field, final, energy, settings)
