@@ -542,7 +542,7 @@ impl ThermalModel {
                 .zip(ex_diag.iter().zip(ex_rhs));
             for ((((((cp, lin), (cap, temp)), (area, weight)), (gu, gd)), (cpp, linp)), (exd, exr)) in it {
                 let cc = cap * area * cap_k;
-                let beta = cc + gu + gd + exd - gu * cpp;
+                let beta = cc + gu + gd + exd + gu * cpp; // cp of the row above is -g/beta there
                 let inv = 1.0 / beta;
                 *cp = -gd * inv;
                 *lin = (cc * temp + src_k * weight + exr + gu * linp) * inv;

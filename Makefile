@@ -1,0 +1,32 @@
+# tirelab: every target does its own set-up on a fresh machine (Python 3.11,
+# Rust toolchain). The stamp rebuilds the Rust extension only when a source
+# changed; Python sources are installed editable.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.tirelab-installed
+SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
+
+.PHONY: demo test bench clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+
+$(STAMP): $(PY) $(SOURCES)
+	$(PY) -m pip install --quiet "maturin>=1.5,<2"
+	VIRTUAL_ENV=$(abspath $(VENV)) PATH=$(abspath $(VENV))/bin:$$PATH $(VENV)/bin/maturin develop --release --quiet --extras test
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/tirelab demo --out demo-out
+
+test: $(STAMP)
+	cargo test --quiet -p tirelab-core
+	$(PY) -m pytest -q
+
+bench: $(STAMP)
+	$(PY) benchmarks/thermal_bench.py
+
+clean:
+	rm -rf $(VENV) target demo-out

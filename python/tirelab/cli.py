@@ -1,0 +1,179 @@
+"""The `tirelab` command line."""
+
+from __future__ import annotations
+
+import json
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Optional
+
+import typer
+import yaml
+from rich.console import Console
+from rich.table import Table
+
+from . import maneuvers
+from .errors import TirelabError
+from .telemetry import Telemetry
+from .thermal import simulate_thermal
+from .tire import Tire
+from .units import quantity_to_si
+
+app = typer.Typer(help="tirelab: open multi-physical racing tire model.", no_args_is_help=True,
+                  pretty_exceptions_enable=False, add_completion=False)
+tires_app = typer.Typer(help="Shipped tire parameter sets.", no_args_is_help=True)
+telemetry_app = typer.Typer(help="Generate tire telemetry for a maneuver (quasi-steady motorcycle).", no_args_is_help=True)
+app.add_typer(tires_app, name="tires")
+app.add_typer(telemetry_app, name="telemetry")
+out = Console()
+
+
+class Wheel(str, Enum):
+    front = "front"
+    rear = "rear"
+    both = "both"
+
+
+def _quantity(text: Optional[str], unit: str, what: str) -> Optional[float]:
+    if text is None:
+        return None
+    try:
+        return quantity_to_si(text, unit)
+    except ValueError as e:
+        raise TirelabError(f"option {what}: {e}") from None
+
+
+def _print_summary(summaries: dict[str, dict]) -> None:
+    table = Table(title="tread core against the compound window")
+    for col in ("run", "peak [degC]", "final [degC]", "warm-up [s]", "below [s]", "in [s]", "above [s]",
+                "p gauge end [bar]", "energy residual"):
+        table.add_column(col, justify="right")
+    for name, s in summaries.items():
+        w, core = s["window"], s["layers"]["T_tread_core"]
+        table.add_row(name, f"{core['peak[degC]']:.1f}", f"{core['final[degC]']:.1f}",
+                      "-" if w["warm_up_time[s]"] is None else f"{w['warm_up_time[s]']:.1f}",
+                      f"{w['time_below[s]']:.1f}", f"{w['time_in[s]']:.1f}", f"{w['time_above[s]']:.1f}",
+                      f"{s['p_inner_air_gauge']['final[bar]']:.3f}", f"{s['energy_balance']['relative_residual']:.1e}")
+    out.print(table)
+
+
+@app.command()
+def thermal(
+    telemetry: Path = typer.Argument(..., help="telemetry file (.csv or .parquet, units in the column names)"),
+    tire: str = typer.Option(..., "--tire", help="shipped tire name or YAML file"),
+    out_dir: Path = typer.Option(Path("out"), "--out", help="folder for results and figures"),
+    ribs: Optional[int] = typer.Option(None, help="lateral ribs (1-16; default: the tire's)"),
+    sectors: int = typer.Option(1, help="1 = circumferentially averaged, >= 3 = rotating tire"),
+    dt: Optional[float] = typer.Option(None, help="time step, s (default 0.1 averaged, 0.01 rotating)"),
+    initial_temperature: Optional[str] = typer.Option(None, help="start temperature, e.g. '80 degC' (default: air)"),
+    figures: bool = typer.Option(True, help="write PNG figures"),
+):
+    """Run the layered thermal model of TIRE on TELEMETRY."""
+    t = Tire.load(tire)
+    tel = Telemetry.read(telemetry)
+    result = simulate_thermal(t, tel, ribs=ribs, sectors=sectors, dt=dt,
+                              initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature"),
+                              progress=sys.stderr.isatty())
+    result.write(out_dir, figures=figures)
+    _print_summary({t.name: result.summary()})
+    out.print(f"results in {out_dir}/")
+
+
+@tires_app.command("list")
+def tires_list():
+    """List the shipped tires."""
+    for name in Tire.names():
+        t = Tire.load(name)
+        out.print(f"{name:<24} {t.spec.description}")
+
+
+@tires_app.command("show")
+def tires_show(name: str = typer.Argument(..., help="shipped tire name or YAML file")):
+    """Show a tire's parameters (as written, with sources) and derived sizes."""
+    out.print(yaml.safe_dump(Tire.load(name).describe(), sort_keys=False, width=100), markup=False, highlight=False)
+
+
+def _write_generated(runs: dict[str, Telemetry], path: Path, wheel: Wheel) -> None:
+    wheels = ["front", "rear"] if wheel is Wheel.both else [wheel.value]
+    for w in wheels:
+        target = path if len(wheels) == 1 else path.with_name(f"{path.stem}_{w}{path.suffix}")
+        runs[w].write(target)
+        out.print(f"{w} tire telemetry: {target} ({len(runs[w])} rows, {runs[w].duration:.1f} s)")
+
+
+@telemetry_app.command("slalom")
+def telemetry_slalom(
+    out_file: Path = typer.Option(..., "--out", help="output .csv or .parquet"),
+    speed: str = typer.Option("60 km/h", help="constant speed"),
+    cone_spacing: str = typer.Option("20 m", help="distance between cones"),
+    line: str = typer.Option("tight", help="tight (1 m from the cones), wide (2 m), or a distance like '1.5 m'"),
+    duration: str = typer.Option("60 s"),
+    wheel: Wheel = typer.Option(Wheel.rear, help="which tire's channels to write (both: two files)"),
+):
+    """Slalom through cones at constant speed."""
+    line_value = line if line in maneuvers.LINES else _quantity(line, "m", "--line")
+    runs = maneuvers.slalom(speed=_quantity(speed, "m/s", "--speed"), cone_spacing=_quantity(cone_spacing, "m", "--cone-spacing"),
+                            line=line_value, duration=_quantity(duration, "s", "--duration"))
+    _write_generated(runs, out_file, wheel)
+
+
+@telemetry_app.command("corner")
+def telemetry_corner(
+    out_file: Path = typer.Option(..., "--out", help="output .csv or .parquet"),
+    speed: str = typer.Option("60 km/h"),
+    radius: str = typer.Option("30 m"),
+    duration: str = typer.Option("30 s"),
+    direction: str = typer.Option("left", help="left or right"),
+    wheel: Wheel = typer.Option(Wheel.rear),
+):
+    """Steady cornering on a circle."""
+    runs = maneuvers.corner(speed=_quantity(speed, "m/s", "--speed"), radius=_quantity(radius, "m", "--radius"),
+                            duration=_quantity(duration, "s", "--duration"), direction=direction)
+    _write_generated(runs, out_file, wheel)
+
+
+@telemetry_app.command("straight")
+def telemetry_straight(
+    out_file: Path = typer.Option(..., "--out", help="output .csv or .parquet"),
+    top_speed: str = typer.Option("100 km/h"),
+    acceleration: str = typer.Option("4 m/s^2"),
+    braking: str = typer.Option("8 m/s^2"),
+    hold: str = typer.Option("2 s", help="time at top speed"),
+    wheel: Wheel = typer.Option(Wheel.rear),
+):
+    """Straight-line acceleration from rest, then braking to rest."""
+    runs = maneuvers.straight(top_speed=_quantity(top_speed, "m/s", "--top-speed"),
+                              acceleration=_quantity(acceleration, "m/s^2", "--acceleration"),
+                              braking=_quantity(braking, "m/s^2", "--braking"), hold=_quantity(hold, "s", "--hold"))
+    _write_generated(runs, out_file, wheel)
+
+
+@app.command()
+def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder for the demo results"),
+         duration: str = typer.Option("120 s", help="slalom duration")):
+    """Generate a slalom, run the front and rear tires (16 ribs), write results and figures, print the summary."""
+    seconds = _quantity(duration, "s", "--duration")
+    runs = maneuvers.slalom(duration=seconds, line="tight")
+    summaries = {}
+    for wheel, tire_name in (("front", "front_120_70_ZR17"), ("rear", "rear_180_55_ZR17")):
+        tel_path = out_dir / f"slalom_{wheel}.csv"
+        runs[wheel].write(tel_path)
+        result = simulate_thermal(Tire.load(tire_name), Telemetry.read(tel_path), ribs=16, progress=sys.stderr.isatty())
+        result.write(out_dir / wheel)
+        summaries[f"{wheel} {tire_name}"] = result.summary()
+    (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
+    _print_summary(summaries)
+    out.print(f"demo results and figures in {out_dir}/ (front/, rear/, summary.json)")
+
+
+def main() -> None:
+    try:
+        app()
+    except TirelabError as e:
+        print(f"tirelab: error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()
