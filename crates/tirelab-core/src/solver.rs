@@ -169,6 +169,7 @@ pub struct ThermalModel {
     col_weight: Vec<f64>,
     col_road: Vec<f64>,
     col_out: Vec<f64>,
+    col_in: Vec<f64>,
     overlap_s: Vec<f64>,
     share_y: Vec<f64>,
     air_mass: f64,
@@ -254,6 +255,7 @@ impl ThermalModel {
             col_weight: vec![0.0; ny * ns],
             col_road: vec![0.0; ny * ns],
             col_out: vec![0.0; ny * ns],
+            col_in: vec![0.0; ny * ns],
             overlap_s: vec![0.0; ns],
             share_y: vec![0.0; ny],
             air_mass,
@@ -467,22 +469,8 @@ impl ThermalModel {
         let h_road = self.cfg.road_conduction.as_ref().map_or(0.0, |r| r.conductance);
         let h_in = self.cfg.inside_convection.as_ref().map_or(0.0, |c| c.h0 + c.h1 * u.vx.abs().powf(c.exponent));
 
-        // Per-column contact: share of the patch (sources) and contact fraction
-        // of the top face (road conduction instead of outside convection).
-        let ncol = ny * ns;
-        let inv_l = 1.0 / patch_length;
-        for j in 0..ny {
-            for s in 0..ns {
-                let c = j * ns + s;
-                let overlap = self.share_y[j] * self.overlap_s[s];
-                self.col_weight[c] = overlap * inv_l;
-                let contact = (area_density * patch_width * overlap / self.col_area[c]).min(1.0);
-                self.col_road[c] = h_road * contact * self.col_area[c];
-                self.col_out[c] = h_out * (1.0 - contact) * self.col_area[c];
-            }
-        }
-
         // Properties at the start of the step (node-major: row k holds every column).
+        let ncol = ny * ns;
         for k in 0..nz {
             let layer = self.node_layer[k];
             let mat = &self.materials[layer];
@@ -492,6 +480,28 @@ impl ThermalModel {
                 *rc = 1.0 / mat.conductivity(*t);
             }
         }
+        // Per-column contact: share of the patch (sources) and contact fraction
+        // of the top face (road conduction instead of outside convection).
+        // Each boundary conductance is the exchange coefficient in series with
+        // the half cell between the node and the face: (1/h + dz/2k)^-1.
+        let inv_l = 1.0 / patch_length;
+        let bottom = (nz - 1) * ncol;
+        let (half_top, half_bottom) = (0.5 * self.dz[0], 0.5 * self.dz[nz - 1]);
+        let series = |h: f64, area: f64, r: f64| area * h / (1.0 + h * r);
+        for j in 0..ny {
+            for s in 0..ns {
+                let c = j * ns + s;
+                let overlap = self.share_y[j] * self.overlap_s[s];
+                self.col_weight[c] = overlap * inv_l;
+                let area = self.col_area[c];
+                let contact = (area_density * patch_width * overlap / area).min(1.0);
+                let r_top = half_top * self.rcond[c];
+                self.col_road[c] = series(h_road, contact * area, r_top);
+                self.col_out[c] = series(h_out, (1.0 - contact) * area, r_top);
+                self.col_in[c] = series(h_in, area, half_bottom * self.rcond[bottom + c]);
+            }
+        }
+
         // Radial conductance of the face above each node (zero at the tread
         // surface and below the liner, where the boundary terms act instead).
         self.g_face[..ncol].iter_mut().for_each(|g| *g = 0.0);
@@ -513,14 +523,15 @@ impl ThermalModel {
             let sel_k = sel_power * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer];
             let src_k = sel_k + if k == 0 { friction_power } else { 0.0 };
             let cap_k = self.dz[k] / dt;
+            let last = if k + 1 == nz { 1.0 } else { 0.0 };
             // Boundary exchanges of this row: road and outside air on top, inner air below.
             let boundary = k == 0 || k + 1 == nz;
             if boundary {
-                let (top, bottom) = (if k == 0 { 1.0 } else { 0.0 }, if k + 1 == nz { h_in } else { 0.0 });
+                let (top, below) = (if k == 0 { 1.0 } else { 0.0 }, if k + 1 == nz { 1.0 } else { 0.0 });
                 for c in 0..ncol {
-                    let g_in = bottom * self.col_area[c];
-                    self.ex_diag[c] = top * (self.col_road[c] + self.col_out[c]) + g_in;
-                    self.ex_rhs[c] = top * (self.col_road[c] * u.t_track + self.col_out[c] * u.t_air) + g_in * t_air_inner;
+                    self.ex_diag[c] = top * (self.col_road[c] + self.col_out[c]) + below * self.col_in[c];
+                    // The inner-air term g_in*T_air enters after elimination (implicit coupling below).
+                    self.ex_rhs[c] = top * (self.col_road[c] * u.t_track + self.col_out[c] * u.t_air);
                 }
             }
             let (ex_diag, ex_rhs) = if boundary { (&self.ex_diag, &self.ex_rhs) } else { (&self.zeros, &self.zeros) };
@@ -544,9 +555,29 @@ impl ThermalModel {
                 let cc = cap * area * cap_k;
                 let beta = cc + gu + gd + exd + gu * cpp; // cp of the row above is -g/beta there
                 let inv = 1.0 / beta;
-                *cp = -gd * inv;
+                // The bottom row (gd = 0) keeps 1/beta, needed for the inner-air coupling.
+                *cp = -gd * inv + last * inv;
                 *lin = (cc * temp + src_k * weight + exr + gu * linp) * inv;
             }
+        }
+        // Inner air, implicit with the liner: after elimination the bottom
+        // node is x_b + T_air' * g_in / beta, so its energy balance
+        // C_air (T_air' - T_air) / dt = sum g_in (T_liner' - T_air') is one
+        // linear equation in T_air'. A fixed inner air keeps T_air.
+        let t_air_new = if self.cfg.inner_air.fixed_temperature {
+            t_air_inner
+        } else {
+            let c_air = self.air_mass * CV_AIR / dt;
+            let (mut num, mut den) = (c_air * t_air_inner, c_air);
+            for c in 0..ncol {
+                let g = self.col_in[c];
+                num += g * self.lin[bottom + c];
+                den += g * (1.0 - g * self.cp[bottom + c]);
+            }
+            num / den
+        };
+        for c in 0..ncol {
+            self.lin[bottom + c] += t_air_new * self.col_in[c] * self.cp[bottom + c];
         }
         for k in (0..nz.saturating_sub(1)).rev() {
             let (head, tail) = self.lin.split_at_mut((k + 1) * ncol);
@@ -559,11 +590,10 @@ impl ThermalModel {
         e_step[0] = friction_power * weight_sum;
         e_step[1] = sel_power * weight_sum * self.sel_weights.iter().sum::<f64>();
         let mut q_inner = 0.0; // W from the inner air into the liner
-        let bottom = (nz - 1) * ncol;
         for c in 0..ncol {
             e_step[2] += self.col_road[c] * (u.t_track - self.lin[c]);
             e_step[3] += self.col_out[c] * (u.t_air - self.lin[c]);
-            q_inner += h_in * self.col_area[c] * (t_air_inner - self.lin[bottom + c]);
+            q_inner += self.col_in[c] * (t_air_new - self.lin[bottom + c]);
         }
 
         // Lateral and circumferential conduction: explicit face fluxes from the
@@ -620,16 +650,7 @@ impl ThermalModel {
             }
         }
 
-        // Inner air: lumped energy balance; heat leaving it is what entered the liner.
-        if !self.cfg.inner_air.fixed_temperature {
-            let heat_capacity = self.air_mass * CV_AIR;
-            let g_total = h_in * self.dx * self.cfg.geometry.tread_width * ns as f64;
-            if g_total * dt > heat_capacity {
-                return Err(err(self.time, format!(
-                    "dt = {dt} s is too large for the inner air exchange (needs dt < {:.3} s)", heat_capacity / g_total)));
-            }
-            self.air_temperature -= q_inner * dt / heat_capacity;
-        }
+        self.air_temperature = t_air_new;
 
         let e = &mut self.energy;
         e.friction += e_step[0] * dt;
