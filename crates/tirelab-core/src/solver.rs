@@ -471,6 +471,7 @@ impl ThermalModel {
 
         // Properties at the start of the step (node-major: row k holds every column).
         let ncol = ny * ns;
+        let inv_l = 1.0 / patch_length;
         for k in 0..nz {
             let layer = self.node_layer[k];
             let mat = &self.materials[layer];
@@ -482,13 +483,18 @@ impl ThermalModel {
         }
         // Per-column contact: share of the patch (sources) and contact fraction
         // of the top face (road conduction instead of outside convection).
-        // Each boundary conductance is the exchange coefficient in series with
-        // the half cell between the node and the face: (1/h + dz/2k)^-1.
-        let inv_l = 1.0 / patch_length;
+        // The top face exchanges with the road (h_r = contact share * H_c) and
+        // the air (h_o) through its surface temperature, reached from the node
+        // across half a cell (r = dz/2k): the node sees A h / (1 + H r) for
+        // each. H uses the contact share averaged over a revolution, so the
+        // road conductance stays linear in the contact exposure: the sectors of
+        // the rotating tire add up to exactly the averaged tire's value.
         let bottom = (nz - 1) * ncol;
         let (half_top, half_bottom) = (0.5 * self.dz[0], 0.5 * self.dz[nz - 1]);
-        let series = |h: f64, area: f64, r: f64| area * h / (1.0 + h * r);
+        let duty = area_density * patch_width * patch_length / self.circumference;
         for j in 0..ny {
+            let contact_mean = (duty * self.share_y[j] / self.dy[j]).min(1.0);
+            let h_face = h_road * contact_mean + h_out * (1.0 - contact_mean);
             for s in 0..ns {
                 let c = j * ns + s;
                 let overlap = self.share_y[j] * self.overlap_s[s];
@@ -496,9 +502,10 @@ impl ThermalModel {
                 let area = self.col_area[c];
                 let contact = (area_density * patch_width * overlap / area).min(1.0);
                 let r_top = half_top * self.rcond[c];
-                self.col_road[c] = series(h_road, contact * area, r_top);
-                self.col_out[c] = series(h_out, (1.0 - contact) * area, r_top);
-                self.col_in[c] = series(h_in, area, half_bottom * self.rcond[bottom + c]);
+                let scale = area / (1.0 + h_face * r_top);
+                self.col_road[c] = h_road * contact * scale;
+                self.col_out[c] = h_out * (1.0 - contact) * scale;
+                self.col_in[c] = area * h_in / (1.0 + h_in * half_bottom * self.rcond[bottom + c]);
             }
         }
 
