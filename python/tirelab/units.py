@@ -62,6 +62,8 @@ def quantity_to_si(text, si_unit: str) -> float:
         raise ValueError(f"cannot read '{text}' as a quantity") from e
     if not isinstance(q, pint.Quantity):
         q = ureg.Quantity(float(q), ureg.dimensionless)
+    if q.dimensionless and not dst.dimensionless:
+        raise ValueError(f"'{text}' needs a unit (of {dst.dimensionality}), e.g. '{text} {si_unit}'")
     try:
         return float(q.to(dst).magnitude)
     except pint.errors.DimensionalityError as e:

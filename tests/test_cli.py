@@ -1,0 +1,67 @@
+"""The command line: each command, its files, and one-line errors with exit status 2."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def tirelab(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "tirelab.cli", *map(str, args)], capture_output=True, text=True, cwd=cwd)
+
+
+def test_help_everywhere():
+    for cmd in ([], ["thermal"], ["telemetry", "slalom"], ["telemetry", "corner"], ["telemetry", "straight"],
+                ["tires", "list"], ["tires", "show"], ["demo"]):
+        r = tirelab(*cmd, "--help")
+        assert r.returncode == 0 and "Usage" in r.stdout, cmd
+
+
+def test_tires_list_and_show():
+    r = tirelab("tires", "list")
+    assert r.returncode == 0 and "rear_180_55_ZR17" in r.stdout and "front_120_70_ZR17" in r.stdout
+    r = tirelab("tires", "show", "front_120_70_ZR17")
+    assert r.returncode == 0 and "crown_radius: 60 mm" in r.stdout and "unloaded_radius: 299.9 mm" in r.stdout
+
+
+def test_generate_then_run(tmp_path):
+    tel = tmp_path / "corner.parquet"
+    r = tirelab("telemetry", "corner", "--out", tel, "--speed", "50 km/h", "--radius", "25 m", "--duration", "8 s")
+    assert r.returncode == 0, r.stderr
+    r = tirelab("thermal", tel, "--tire", "rear_180_55_ZR17", "--out", tmp_path / "res", "--ribs", "8",
+                "--initial-temperature", "60 degC", "--no-figures")
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((tmp_path / "res" / "summary.json").read_text())
+    assert summary["ribs"] == 8
+    assert summary["layers"]["T_tread_core"]["peak[degC]"] >= 59.0
+    r = tirelab("telemetry", "slalom", "--out", tmp_path / "s.csv", "--wheel", "both", "--duration", "5 s", "--line", "wide")
+    assert r.returncode == 0 and (tmp_path / "s_front.csv").exists() and (tmp_path / "s_rear.csv").exists()
+    r = tirelab("telemetry", "straight", "--out", tmp_path / "st.csv", "--top-speed", "80 km/h")
+    assert r.returncode == 0 and (tmp_path / "st.csv").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["thermal", "missing.csv", "--tire", "rear_180_55_ZR17"], "missing.csv: no such file"),
+    (["thermal", "x.csv", "--tire", "nosuchtire"], "unknown tire 'nosuchtire'"),
+    (["telemetry", "slalom", "--out", "x.csv", "--speed", "fast"], "option --speed"),
+    (["telemetry", "corner", "--out", "x.csv", "--speed", "300 km/h", "--radius", "10 m"], "above 1.5 g"),
+])
+def test_errors_are_one_line_with_status_2(tmp_path, args, message):
+    (tmp_path / "x.csv").write_text("t[s],Fz[N]\n0,1\n1,1\n")
+    r = tirelab(*args, cwd=tmp_path)
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tirelab: error:") and message in lines[0], r.stderr
+
+
+def test_demo(tmp_path):
+    r = tirelab("demo", "--out", tmp_path / "demo", "--duration", "10 s")
+    assert r.returncode == 0, r.stderr
+    for wheel in ("front", "rear"):
+        assert (tmp_path / "demo" / wheel / "temperatures.png").exists()
+    summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
+    assert set(summary) == {"front front_120_70_ZR17", "rear rear_180_55_ZR17"}
+    assert "tread core against the compound window" in r.stdout
