@@ -63,5 +63,5 @@ def test_demo(tmp_path):
     for wheel in ("front", "rear"):
         assert (tmp_path / "demo" / wheel / "temperatures.png").exists()
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
-    assert set(summary) == {"front front_120_70_ZR17", "rear rear_180_55_ZR17"}
+    assert set(summary) == {"front", "rear"} and summary["rear"]["tire"] == "rear_180_55_ZR17"
     assert "tread core against the compound window" in r.stdout

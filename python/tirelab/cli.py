@@ -26,7 +26,7 @@ tires_app = typer.Typer(help="Shipped tire parameter sets.", no_args_is_help=Tru
 telemetry_app = typer.Typer(help="Generate tire telemetry for a maneuver (quasi-steady motorcycle).", no_args_is_help=True)
 app.add_typer(tires_app, name="tires")
 app.add_typer(telemetry_app, name="telemetry")
-out = Console()
+out = Console(width=None if sys.stdout.isatty() else 120)
 
 
 class Wheel(str, Enum):
@@ -45,7 +45,7 @@ def _quantity(text: Optional[str], unit: str, what: str) -> Optional[float]:
 
 
 def _print_summary(summaries: dict[str, dict]) -> None:
-    table = Table(title="tread core against the compound window")
+    table = Table(title="tread core against the compound window: " + ", ".join(s["tire"] for s in summaries.values()))
     for col in ("run", "peak [degC]", "final [degC]", "warm-up [s]", "below [s]", "in [s]", "above [s]",
                 "p gauge end [bar]", "energy residual"):
         table.add_column(col, justify="right")
@@ -161,7 +161,7 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
         runs[wheel].write(tel_path)
         result = simulate_thermal(Tire.load(tire_name), Telemetry.read(tel_path), ribs=16, progress=sys.stderr.isatty())
         result.write(out_dir / wheel)
-        summaries[f"{wheel} {tire_name}"] = result.summary()
+        summaries[wheel] = result.summary()
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
     _print_summary(summaries)
     out.print(f"demo results and figures in {out_dir}/ (front/, rear/, summary.json)")

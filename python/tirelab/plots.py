@@ -34,24 +34,28 @@ def temperatures(result, path=None):
 
 
 def cross_section(result, instants=None, path=None):
-    """Rib x layer temperature maps at chosen instants (default: when the
-    tread core is hottest, and the end)."""
+    """Rib x layer temperature maps at chosen instants (default: mid-run,
+    when the tread core is hottest, and the end)."""
     f = result.field
     if instants is None:
         hottest = float(result.channels["T_tread_core"].idxmax())
-        instants = sorted({hottest, float(f.t[-1])})
+        instants = sorted({float(f.t[len(f.t) // 2]), hottest, float(f.t[-1])})
     instants = list(np.atleast_1d(instants))
-    fig, axes = plt.subplots(1, len(instants), figsize=(4.8 * len(instants), 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(instants), figsize=(1.0 + 4.2 * len(instants), 4.0), squeeze=False,
+                             layout="constrained")
     vmin, vmax = float(f.min()) - 273.15, float(f.max()) - 273.15
     for ax, t in zip(axes[0], instants):
         snap = f.sel(t=t, method="nearest")
         y = snap.y.to_numpy() * 1e3
         im = ax.pcolormesh(y, np.arange(len(LAYERS)), snap.to_numpy().T - 273.15, vmin=vmin, vmax=vmax,
                            cmap="inferno", shading="nearest")
-        ax.set_yticks(range(len(LAYERS)), [l.replace("_", " ") for l in LAYERS])
+        if ax is axes[0][0]:
+            ax.set_yticks(range(len(LAYERS)), [l.replace("_", " ") for l in LAYERS])
+        else:
+            ax.set_yticks(range(len(LAYERS)), [])
         ax.invert_yaxis()
         ax.invert_xaxis()  # left shoulder (y > 0) on the left, seen from behind
-        ax.set_xlabel("lateral position y [mm] (left shoulder on the left)")
+        ax.set_xlabel("y [mm] (left shoulder on the left)")
         ax.set_title(f"t = {float(snap.t):.1f} s")
     fig.colorbar(im, ax=axes[0].tolist(), label="temperature [degC]")
     fig.suptitle(f"{result.tire.name}: cross-section by rib and layer")
