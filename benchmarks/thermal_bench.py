@@ -1,6 +1,7 @@
 """Thermal model benchmark: simulated seconds per wall second, nanoseconds
 per node update and peak memory, for a 60 s slalom and a 2700 s race, in
-the averaged (16 ribs) and rotating (16 ribs x 180 sectors) modes.
+the averaged (16 ribs) and rotating (16 ribs x 180 sectors) modes, each
+case in a fresh process so that its peak memory is its own.
 
 Run: make bench   (or .venv/bin/python benchmarks/thermal_bench.py [--quick])
 """
@@ -8,12 +9,18 @@ Run: make bench   (or .venv/bin/python benchmarks/thermal_bench.py [--quick])
 from __future__ import annotations
 
 import argparse
+import json
 import platform
 import resource
 import subprocess
+import sys
 import time
 
-import tirelab
+CASES = {
+    "slalom 60 s": dict(duration=60.0),
+    "race 2700 s": dict(duration=2700.0, speed=25.0, cone_spacing=30.0),
+}
+MODES = {"averaged 16 ribs": 1, "rotating 16x180": 180}
 
 
 def machine() -> str:
@@ -24,33 +31,53 @@ def machine() -> str:
     return f"{cpu}, {subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()} cores, {platform.system()}"
 
 
-def peak_rss_mib() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+def run_case(case: str, mode: str, duration: float | None) -> dict:
+    """One measurement, in this process (called in a child)."""
+    import tirelab
+
+    kw = dict(CASES[case])
+    if duration:
+        kw["duration"] = duration
+    tire = tirelab.Tire.load("rear_180_55_ZR17")
+    tel = tirelab.maneuvers.slalom(**kw)["rear"]
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    start = time.perf_counter()
+    res = tirelab.simulate_thermal(tire, tel, ribs=16, sectors=MODES[mode])
+    wall = time.perf_counter() - start
+    dt = res.settings["dt[s]"]
+    nodes = res.final.size
+    return {
+        "dt": dt, "nodes": nodes, "wall": wall, "sim": tel.duration,
+        "ns_per_node": wall / (tel.duration / dt * nodes) * 1e9,
+        "rss_before_mib": before / 1024,
+        "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "result_mib": (res.channels.memory_usage().sum() + res.field.nbytes + res.energy_balance().memory_usage().sum()) / 2**20,
+    }
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="race of 300 s instead of 2700 s")
+    ap.add_argument("--case", help=argparse.SUPPRESS)
+    ap.add_argument("--mode", help=argparse.SUPPRESS)
+    ap.add_argument("--duration", type=float, help=argparse.SUPPRESS)
     args = ap.parse_args()
-    tire = tirelab.Tire.load("rear_180_55_ZR17")
-    race_s = 300.0 if args.quick else 2700.0
-    runs = {"slalom 60 s": tirelab.maneuvers.slalom(duration=60.0)["rear"],
-            f"race {race_s:.0f} s": tirelab.maneuvers.slalom(duration=race_s, speed=25.0, cone_spacing=30.0)["rear"]}
-    print(f"machine: {machine()}")
-    print(f"{'case':<16} {'mode':<28} {'dt[s]':>6} {'sim s/wall s':>13} {'ns/node update':>15} {'peak RSS[MiB]':>14}")
-    for case, tel in runs.items():
-        for mode, sectors in (("averaged 16 ribs", 1), ("rotating 16 ribs x 180 sect", 180)):
-            if sectors > 1 and tel.duration > 600 and args.quick:
-                continue
-            tirelab.simulate_thermal(tire, tel.__class__(tel.data.iloc[:200], tel.source), ribs=16, sectors=sectors)
-            start = time.perf_counter()
-            res = tirelab.simulate_thermal(tire, tel, ribs=16, sectors=sectors)
-            wall = time.perf_counter() - start
-            dt = res.settings["dt[s]"]
-            nodes = res.final.size
-            steps = tel.duration / dt
-            print(f"{case:<16} {mode:<28} {dt:>6.3f} {tel.duration / wall:>13.0f} {wall / (steps * nodes) * 1e9:>15.1f} "
-                  f"{peak_rss_mib():>14.0f}")
+    if args.case:
+        print(json.dumps(run_case(args.case, args.mode, args.duration)))
+        return
+    print(f"machine: {machine()}, Python {platform.python_version()}")
+    print(f"{'case':<13} {'mode':<17} {'dt[s]':>6} {'nodes':>6} {'sim s/wall s':>13} {'ns/node update':>15} "
+          f"{'peak RSS[MiB]':>14} {'of it results[MiB]':>19}")
+    for case in CASES:
+        for mode in MODES:
+            duration = 300.0 if (args.quick and case.startswith("race")) else None
+            out = subprocess.run([sys.executable, __file__, "--case", case, "--mode", mode]
+                                 + (["--duration", str(duration)] if duration else []),
+                                 capture_output=True, text=True, check=True)
+            r = json.loads(out.stdout.strip().splitlines()[-1])
+            label = case if duration is None else f"race {duration:.0f} s"
+            print(f"{label:<13} {mode:<17} {r['dt']:>6.3f} {r['nodes']:>6} {r['sim'] / r['wall']:>13.0f} "
+                  f"{r['ns_per_node']:>15.1f} {r['peak_rss_mib']:>14.0f} {r['result_mib']:>19.1f}")
 
 
 if __name__ == "__main__":

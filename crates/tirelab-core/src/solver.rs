@@ -732,6 +732,68 @@ impl ThermalModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::{Friction, Geometry, InnerAir, InsideConvection, Layer, RoadConduction};
+    use crate::material::{Material, PropertyTable};
+    use crate::patch::PatchModel;
+
+    fn config(ribs: usize, sectors: usize, dt: f64) -> ThermalConfig {
+        let rubber = Material {
+            density: 1150.0,
+            specific_heat: PropertyTable { temperature: vec![273.0, 423.0], value: vec![1400.0, 1900.0] },
+            conductivity: PropertyTable { temperature: vec![273.0, 423.0], value: vec![0.3, 0.26] },
+        };
+        let layers = crate::LAYER_NAMES
+            .iter()
+            .map(|n| Layer { name: n.to_string(), thickness: 0.0015, nodes: 2, material: rubber.clone() })
+            .collect();
+        ThermalConfig {
+            geometry: Geometry { unloaded_radius: 0.3, crown_radius: 0.09, tread_width: 0.18 },
+            layers,
+            rib_widths: vec![0.18 / ribs as f64; ribs],
+            sectors,
+            dt,
+            patch: PatchModel::Toroidal { unloaded_radius: 0.3, crown_radius: 0.09, kz0: 4e4, kz_per_pa: 0.8 },
+            friction: Some(Friction { share_to_tire: 0.7 }),
+            strain_energy_loss: None,
+            road_conduction: Some(RoadConduction { conductance: 5000.0 }),
+            outside_convection: Some(OutsideConvection::Correlation { scale: 1.0 }),
+            inside_convection: Some(InsideConvection { h0: 5.0, h1: 2.0, exponent: 0.8 }),
+            inner_air: InnerAir { volume: 0.02, set_pressure_abs: 2.9e5, set_temperature: 293.15, ambient_pressure: 101325.0, fixed_temperature: false },
+            initial_temperature: 293.15,
+            initial_air_temperature: 293.15,
+        }
+    }
+
+    const LEANING: Sample = Sample { fz: 1200.0, fx: 300.0, fy: 900.0, vx: 25.0, vy: 0.3, slip_ratio: 0.03, slip_angle: 0.02,
+        omega: 83.0, camber: 0.5, t_air: 298.0, t_track: 315.0 };
+
+    #[test]
+    fn energy_is_conserved_to_round_off_in_both_modes() {
+        for (ribs, sectors, dt) in [(16, 1, 0.1), (8, 60, 0.01)] {
+            let mut m = ThermalModel::new(config(ribs, sectors, dt), 0.0).unwrap();
+            for _ in 0..500 {
+                m.step(&LEANING).unwrap();
+            }
+            let e = m.energy();
+            let scale = e.friction.abs() + e.road_conduction.abs() + e.outside_convection.abs();
+            assert!(e.stored > 0.0 && m.energy_residual().abs() < 1e-10 * scale, "{:?} residual {}", e, m.energy_residual());
+        }
+    }
+
+    #[test]
+    fn unloaded_wheel_only_convects() {
+        let mut m = ThermalModel::new(config(4, 1, 0.1), 0.0).unwrap();
+        m.step(&Sample { fz: 0.0, ..LEANING }).unwrap();
+        let e = m.energy();
+        assert_eq!((e.friction, e.road_conduction), (0.0, 0.0));
+        assert!(e.outside_convection > 0.0); // the air is warmer than the tire
+    }
+
+    #[test]
+    fn too_large_dt_for_the_explicit_fluxes_is_refused() {
+        let err = ThermalModel::new(config(16, 720, 100.0), 0.0).err().unwrap();
+        assert_eq!(err.key, "dt");
+    }
 
     #[test]
     fn step_mean_of_inputs_integrates_the_linear_signal() {
