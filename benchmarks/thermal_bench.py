@@ -40,6 +40,8 @@ def run_case(case: str, mode: str, duration: float | None) -> dict:
         kw["duration"] = duration
     tire = tirelab.Tire.load("rear_180_55_ZR17")
     tel = tirelab.maneuvers.slalom(**kw)["rear"]
+    warm = tirelab.Telemetry(tel.data.iloc[:101], tel.source)  # first-call costs (imports, caches) out of the timing
+    tirelab.simulate_thermal(tire, warm, ribs=16, sectors=MODES[mode])
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     start = time.perf_counter()
     res = tirelab.simulate_thermal(tire, tel, ribs=16, sectors=MODES[mode])
@@ -53,6 +55,30 @@ def run_case(case: str, mode: str, duration: float | None) -> dict:
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "result_mib": (res.channels.memory_usage().sum() + res.field.nbytes + res.energy_balance().memory_usage().sum()) / 2**20,
     }
+
+
+def kernel_figures() -> list[str]:
+    """The Rust kernel alone (examples/profile_step.rs: constant inputs, no
+    Python, no output), for the same grids."""
+    import tempfile
+
+    import tirelab
+
+    tire = tirelab.Tire.load("rear_180_55_ZR17")
+    lines = []
+    for mode, sectors in MODES.items():
+        dt = tirelab.thermal.DEFAULT_DT["averaged" if sectors == 1 else "rotating"]
+        cfg = tire.core_config(ribs=16, sectors=sectors, dt=dt, initial_temperature=300.0, initial_air_temperature=300.0)
+        steps = 20000 if sectors == 1 else 500
+        with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
+            json.dump(cfg, f)
+            f.flush()
+            out = subprocess.run(["cargo", "run", "--release", "-q", "-p", "tirelab-core", "--example", "profile_step", "--",
+                                  f.name, str(steps)], capture_output=True, text=True, check=True).stdout
+        ns = float(out.split(":")[1].split()[0])
+        nodes = 16 * sectors * sum(l.nodes for l in tire.spec.layers.values())
+        lines.append(f"kernel only   {mode:<17} {dt:>6.3f} {nodes:>6} {dt / (ns * 1e-9 * nodes):>13.0f} {ns:>15.1f}")
+    return lines
 
 
 def main():
@@ -78,6 +104,8 @@ def main():
             label = case if duration is None else f"race {duration:.0f} s"
             print(f"{label:<13} {mode:<17} {r['dt']:>6.3f} {r['nodes']:>6} {r['sim'] / r['wall']:>13.0f} "
                   f"{r['ns_per_node']:>15.1f} {r['peak_rss_mib']:>14.0f} {r['result_mib']:>19.1f}")
+    for line in kernel_figures():
+        print(line)
 
 
 if __name__ == "__main__":

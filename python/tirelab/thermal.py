@@ -7,6 +7,7 @@ import math
 import os
 import shutil
 import tempfile
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -33,12 +34,57 @@ class ThermalResult:
     - `energy_balance()`: cumulative energies, J, and the residual.
     """
 
-    def __init__(self, tire: Tire, telemetry: Telemetry, channels: pd.DataFrame, field: xr.DataArray,
-                 final: xr.DataArray, energy: pd.DataFrame, settings: dict):
+    def __init__(self, tire: Tire, telemetry: Telemetry, raw: dict, grid: dict, settings: dict, fixed_air: bool):
+        # The pandas and xarray views are built on first use from the arrays the
+        # core returned, so that runs whose field nobody reads stay cheap.
         self.tire, self.telemetry = tire, telemetry
-        self.channels, self.field, self.final = channels, field, final
-        self._energy = energy
+        self._raw, self._grid, self._fixed_air = raw, grid, fixed_air
         self.settings = settings
+
+    @cached_property
+    def channels(self) -> pd.DataFrame:
+        raw, n = self._raw, len(self._raw["t"])
+        layers = raw["layers"].reshape(n, len(LAYERS))
+        patch = raw["patch"].reshape(n, 4)
+        columns = {f"T_{l}": layers[:, i] for i, l in enumerate(LAYERS)}
+        columns.update(
+            T_inner_air=raw["inner_air_temperature"], p_inner_air=raw["inner_air_pressure"],
+            p_inner_air_gauge=raw["inner_air_pressure"] - self.tire.spec.inflation.ambient_pressure,
+            **{name: patch[:, i] for i, name in enumerate(("patch_length", "patch_width", "patch_area", "patch_y_centre"))},
+        )
+        return pd.DataFrame(columns, index=pd.Index(raw["t"], name="t"))
+
+    @cached_property
+    def field(self) -> xr.DataArray:
+        raw, g = self._raw, self._grid
+        n, ny = len(raw["t"]), len(g["y"])
+        return xr.DataArray(
+            raw["ribs"].reshape(n, ny, len(LAYERS)), dims=("t", "rib", "layer"),
+            coords={"t": raw["t"], "rib": np.arange(ny), "y": ("rib", g["y"]), "layer": list(LAYERS)},
+            attrs={"units": "K", "y": "lateral position on the developed tread, m, positive to the left"},
+        )
+
+    @cached_property
+    def final(self) -> xr.DataArray:
+        g = self._grid
+        temps = g["temperatures"]
+        return xr.DataArray(
+            temps, dims=("rib", "sector", "node"),
+            coords={"rib": np.arange(temps.shape[0]), "y": ("rib", g["y"]), "sector": np.arange(temps.shape[1]),
+                    "depth": ("node", g["depth"]), "layer": ("node", [LAYERS[i] for i in g["node_layers"]])},
+            attrs={"units": "K", "t": g["t_end"]},
+        )
+
+    @cached_property
+    def _energy(self) -> pd.DataFrame:
+        raw = self._raw
+        energy = pd.DataFrame(raw["energy"].reshape(len(raw["t"]), 6), columns=list(_core.ENERGY_TERMS),
+                              index=pd.Index(raw["t"], name="t"))
+        external = ["friction", "strain_energy_loss", "road_conduction", "outside_convection"]
+        if self._fixed_air:  # the inner air is then a reservoir outside the system
+            external.append("inside_convection")
+        energy["residual"] = energy["stored"] - energy[external].sum(axis=1)
+        return energy
 
     def energy_balance(self) -> pd.DataFrame:
         """Cumulative energies since the start, J: stored (tire, plus inner air
@@ -170,34 +216,7 @@ def simulate_thermal(tire: Tire | str, telemetry: Telemetry | str, *, ribs: int 
 
 
 def _build_result(tire, telemetry, stepper, sectors, dt, mode, fixed_air) -> ThermalResult:
-    raw = stepper.take_outputs()
-    n = len(raw["t"])
-    layers = raw["layers"].reshape(n, len(LAYERS))
-    ny = len(stepper.rib_centres())
-    ch = pd.DataFrame(layers, columns=[f"T_{l}" for l in LAYERS], index=pd.Index(raw["t"], name="t"))
-    ch["T_inner_air"] = raw["inner_air_temperature"]
-    ch["p_inner_air"] = raw["inner_air_pressure"]
-    ch["p_inner_air_gauge"] = raw["inner_air_pressure"] - tire.spec.inflation.ambient_pressure
-    patch = raw["patch"].reshape(n, 4)
-    for i, name in enumerate(("patch_length", "patch_width", "patch_area", "patch_y_centre")):
-        ch[name] = patch[:, i]
-    y = stepper.rib_centres()
-    field = xr.DataArray(
-        raw["ribs"].reshape(n, ny, len(LAYERS)), dims=("t", "rib", "layer"),
-        coords={"t": raw["t"], "rib": np.arange(ny), "y": ("rib", y), "layer": list(LAYERS)},
-        attrs={"units": "K", "y": "lateral position on the developed tread, m, positive to the left"},
-    )
-    final = xr.DataArray(
-        stepper.temperatures(), dims=("rib", "sector", "node"),
-        coords={"rib": np.arange(ny), "y": ("rib", y), "sector": np.arange(sectors),
-                "depth": ("node", stepper.node_depths()),
-                "layer": ("node", [LAYERS[i] for i in stepper.node_layers()])},
-        attrs={"units": "K", "t": stepper.time},
-    )
-    energy = pd.DataFrame(raw["energy"].reshape(n, 6), columns=list(_core.ENERGY_TERMS), index=ch.index)
-    external = ["friction", "strain_energy_loss", "road_conduction", "outside_convection"]
-    if fixed_air:  # the inner air is then a reservoir outside the system
-        external.append("inside_convection")
-    energy["residual"] = energy["stored"] - energy[external].sum(axis=1)
-    settings = {"mode": mode, "ribs": ny, "sectors": sectors, "dt[s]": dt}
-    return ThermalResult(tire, telemetry, ch, field, final, energy, settings)
+    grid = {"y": stepper.rib_centres(), "temperatures": stepper.temperatures(), "depth": stepper.node_depths(),
+            "node_layers": stepper.node_layers(), "t_end": stepper.time}
+    settings = {"mode": mode, "ribs": len(grid["y"]), "sectors": sectors, "dt[s]": dt}
+    return ThermalResult(tire, telemetry, stepper.take_outputs(), grid, settings, fixed_air)

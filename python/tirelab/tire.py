@@ -289,6 +289,7 @@ class Tire:
         self.where = where
         self.folder = folder or Path.cwd()
         self.footprints = None
+        self._layers_core = None
         if self.spec.contact_patch.model == "map":
             from .footprints import FootprintMap
 
@@ -368,15 +369,17 @@ class Tire:
                 "kz0": s.contact_patch.stiffness_at_zero_pressure,
                 "kz_per_pa": s.contact_patch.stiffness_per_bar / 1e5,
             }
+        if self._layers_core is None:  # unit conversion of the tables, once per tire
+            self._layers_core = [
+                {"name": n, "thickness": l.thickness, "nodes": l.nodes, "material": s.materials[l.material].to_core()}
+                for n, l in s.layers.items()
+            ]
         sel = he.strain_energy_loss
         inside = he.inside_convection
         outside = he.outside_convection
         return {
             "geometry": {"unloaded_radius": g.unloaded_radius, "crown_radius": g.crown_radius, "tread_width": g.tread_width},
-            "layers": [
-                {"name": n, "thickness": l.thickness, "nodes": l.nodes, "material": s.materials[l.material].to_core()}
-                for n, l in s.layers.items()
-            ],
+            "layers": self._layers_core,
             "rib_widths": self.rib_widths(ribs),
             "sectors": sectors,
             "dt": dt,

@@ -12,15 +12,16 @@ pub struct PropertyTable {
     pub value: Vec<f64>,
 }
 
-/// Index of the table segment holding `x` (tables here are short, so a
-/// forward scan beats a binary search); the caller handles the ends.
+/// Index of the table segment holding `x`: the count of inner breakpoints
+/// at or below it (branch-free; the tables here are short). The caller
+/// handles the ends.
 #[inline]
 fn segment(xs: &[f64], x: f64) -> usize {
-    let mut i = 0;
-    while i + 2 < xs.len() && xs[i + 1] <= x {
-        i += 1;
+    let n = xs.len();
+    if n < 3 {
+        return 0;
     }
-    i
+    xs[1..n - 1].iter().map(|&b| (b <= x) as usize).sum()
 }
 
 impl PropertyTable {

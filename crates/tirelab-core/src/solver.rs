@@ -63,6 +63,10 @@ impl Inputs<'_> {
         if b > ts[n - 1] {
             add(n - 1, b - ts[n - 1].max(a));
         }
+        // The cursor is a hint carried between calls: restart by bisection when stale.
+        if *cursor + 1 >= n || ts[*cursor] > a {
+            *cursor = ts.partition_point(|&x| x <= a).saturating_sub(1).min(n.saturating_sub(2));
+        }
         while *cursor + 2 < n && ts[*cursor + 1] <= a {
             *cursor += 1;
         }
@@ -175,6 +179,8 @@ pub struct ThermalModel {
     air_mass: f64,
     air_temperature: f64,
     patch_u: f64,
+    /// Where the last input query fell in the input series (a hint).
+    cursor: usize,
     time: f64,
     energy: Energy,
     stored0: f64,
@@ -260,6 +266,7 @@ impl ThermalModel {
             share_y: vec![0.0; ny],
             air_mass,
             patch_u: 0.0,
+            cursor: 0,
             time: t0,
             energy: Energy::default(),
             stored0: 0.0,
@@ -672,13 +679,12 @@ impl ThermalModel {
     /// Runs `n_steps` steps on the input series, recording every
     /// `output_every` steps (and the initial state when `out` is empty).
     pub fn run(&mut self, inputs: &Inputs, n_steps: usize, output_every: usize, out: &mut Outputs) -> Result<(), StepError> {
-        let mut cursor = 0;
         let every = output_every.max(1);
         if out.t.is_empty() {
             self.record(out);
         }
         for n in 1..=n_steps {
-            let u = inputs.mean(self.time, self.time + self.cfg.dt, &mut cursor);
+            let u = inputs.mean(self.time, self.time + self.cfg.dt, &mut self.cursor);
             self.step(&u)?;
             if n % every == 0 {
                 self.record(out);
@@ -808,5 +814,7 @@ mod tests {
         assert!((inputs.mean(2.0, 3.0, &mut cur).fx - 2.0).abs() < 1e-12);
         let mut cur = 0;
         assert!((inputs.mean(-1.0, 0.0, &mut cur).fy - 0.0).abs() < 1e-12);
+        let mut stale = 7; // a hint from another series is corrected
+        assert!((inputs.mean(0.5, 1.5, &mut stale).fz - 1.75).abs() < 1e-12);
     }
 }
