@@ -15,6 +15,7 @@ import resource
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 CASES = {
     "slalom 60 s": dict(duration=60.0),
@@ -31,27 +32,31 @@ def machine() -> str:
     return f"{cpu}, {subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()} cores, {platform.system()}"
 
 
-def run_case(case: str, mode: str, duration: float | None) -> dict:
-    """One measurement, in this process (called in a child)."""
+def run_case(telemetry_path: str, mode: str) -> dict:
+    """One measurement, in this process (a child, so that the peak memory is
+    this run's: the telemetry, the model and its results)."""
     import tirelab
 
-    kw = dict(CASES[case])
-    if duration:
-        kw["duration"] = duration
     tire = tirelab.Tire.load("rear_180_55_ZR17")
-    tel = tirelab.maneuvers.slalom(**kw)["rear"]
+    tel = tirelab.Telemetry.read(telemetry_path)
     warm = tirelab.Telemetry(tel.data.iloc[:101], tel.source)  # first-call costs (imports, caches) out of the timing
     tirelab.simulate_thermal(tire, warm, ribs=16, sectors=MODES[mode])
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    start = time.perf_counter()
-    res = tirelab.simulate_thermal(tire, tel, ribs=16, sectors=MODES[mode])
-    wall = time.perf_counter() - start
+    # The machine is shared and noisy: the fastest of three runs (one for runs over 20 s).
+    wall = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        res = tirelab.simulate_thermal(tire, tel, ribs=16, sectors=MODES[mode])
+        wall = min(wall, time.perf_counter() - start)
+        if wall > 20.0:
+            break
     dt = res.settings["dt[s]"]
     nodes = res.final.size
     return {
         "dt": dt, "nodes": nodes, "wall": wall, "sim": tel.duration,
         "ns_per_node": wall / (tel.duration / dt * nodes) * 1e9,
         "rss_before_mib": before / 1024,
+        "telemetry_mib": tel.data.memory_usage().sum() / 2**20,
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "result_mib": (res.channels.memory_usage().sum() + res.field.nbytes + res.energy_balance().memory_usage().sum()) / 2**20,
     }
@@ -73,9 +78,9 @@ def kernel_figures() -> list[str]:
         with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
             json.dump(cfg, f)
             f.flush()
-            out = subprocess.run(["cargo", "run", "--release", "-q", "-p", "tirelab-core", "--example", "profile_step", "--",
-                                  f.name, str(steps)], capture_output=True, text=True, check=True).stdout
-        ns = float(out.split(":")[1].split()[0])
+            cmd = ["cargo", "run", "--release", "-q", "-p", "tirelab-core", "--example", "profile_step", "--", f.name, str(steps)]
+            ns = min(float(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.split(":")[1].split()[0])
+                     for _ in range(3))
         nodes = 16 * sectors * sum(l.nodes for l in tire.spec.layers.values())
         lines.append(f"kernel only   {mode:<17} {dt:>6.3f} {nodes:>6} {dt / (ns * 1e-9 * nodes):>13.0f} {ns:>15.1f}")
     return lines
@@ -84,26 +89,33 @@ def kernel_figures() -> list[str]:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="race of 300 s instead of 2700 s")
-    ap.add_argument("--case", help=argparse.SUPPRESS)
+    ap.add_argument("--telemetry", help=argparse.SUPPRESS)
     ap.add_argument("--mode", help=argparse.SUPPRESS)
-    ap.add_argument("--duration", type=float, help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.case:
-        print(json.dumps(run_case(args.case, args.mode, args.duration)))
+    if args.telemetry:
+        print(json.dumps(run_case(args.telemetry, args.mode)))
         return
+    import tempfile
+
+    import tirelab
+
+    folder = Path(tempfile.mkdtemp(prefix="tirelab-bench-"))
     print(f"machine: {machine()}, Python {platform.python_version()}")
     print(f"{'case':<13} {'mode':<17} {'dt[s]':>6} {'nodes':>6} {'sim s/wall s':>13} {'ns/node update':>15} "
-          f"{'peak RSS[MiB]':>14} {'of it results[MiB]':>19}")
-    for case in CASES:
+          f"{'peak RSS[MiB]':>14} {'telemetry[MiB]':>15} {'results[MiB]':>13}")
+    for case, kw in CASES.items():
+        kw = dict(kw)
+        if args.quick and case.startswith("race"):
+            kw["duration"] = 300.0
+        path = folder / f"{case.split()[0]}.parquet"
+        tirelab.maneuvers.slalom(**kw)["rear"].write(path)
+        label = f"{case.split()[0]} {kw['duration']:.0f} s"
         for mode in MODES:
-            duration = 300.0 if (args.quick and case.startswith("race")) else None
-            out = subprocess.run([sys.executable, __file__, "--case", case, "--mode", mode]
-                                 + (["--duration", str(duration)] if duration else []),
+            out = subprocess.run([sys.executable, __file__, "--telemetry", str(path), "--mode", mode],
                                  capture_output=True, text=True, check=True)
             r = json.loads(out.stdout.strip().splitlines()[-1])
-            label = case if duration is None else f"race {duration:.0f} s"
             print(f"{label:<13} {mode:<17} {r['dt']:>6.3f} {r['nodes']:>6} {r['sim'] / r['wall']:>13.0f} "
-                  f"{r['ns_per_node']:>15.1f} {r['peak_rss_mib']:>14.0f} {r['result_mib']:>19.1f}")
+                  f"{r['ns_per_node']:>15.1f} {r['peak_rss_mib']:>14.0f} {r['telemetry_mib']:>15.1f} {r['result_mib']:>13.1f}")
     for line in kernel_figures():
         print(line)
 

@@ -58,7 +58,7 @@ def test_outside_the_map_is_an_error_unless_clamped(tmp_path):
     rear = tirelab.Tire.load("rear_180_55_ZR17")
     df = toroidal_footprints(rear, [500, 1000, 1500], [1.8, 2.2], [0, 30, 60])
     tel = constant_telemetry(2.0, Fz=2000.0, vx=20.0, omega=60.0)
-    with pytest.raises(SimulationError, match=r"Fz \[N\] = 2000.* outside the measured footprints"):
+    with pytest.raises(SimulationError, match=r"row 0 \(t = 0.000 s\): Fz \[N\] = 2000.* outside the measured footprints"):
         tirelab.simulate_thermal(map_tire(tmp_path, df), tel)
     res = tirelab.simulate_thermal(map_tire(tmp_path, df, clamp=True), tel)
     assert res.channels["patch_area"].iloc[-1] == pytest.approx(df["area[cm^2]"].iloc[-3:].max() / 1e4, rel=0.3)

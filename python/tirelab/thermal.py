@@ -180,8 +180,7 @@ def simulate_thermal(tire: Tire | str, telemetry: Telemetry | str, *, ribs: int 
     t_air0 = float(telemetry.data["T_air"].iloc[0])
     t0_tire = t_air0 if initial_temperature is None else float(initial_temperature)
     cfg = tire.core_config(ribs=ribs, sectors=sectors, dt=dt, initial_temperature=t0_tire,
-                           initial_air_temperature=t0_tire)
-    cfg["inner_air"]["fixed_temperature"] = inner_air == "fixed"
+                           initial_air_temperature=t0_tire, fixed_inner_air=inner_air == "fixed")
     t = np.ascontiguousarray(telemetry.t)
     try:
         stepper = _core.ThermalStepper(json.dumps(cfg), float(t[0]))
@@ -200,7 +199,9 @@ def simulate_thermal(tire: Tire | str, telemetry: Telemetry | str, *, ribs: int 
             try:
                 stepper.run(t, cols, n, every, reserve_rows=n_steps // every + 1 if done == 0 else 0)
             except RuntimeError as e:
-                raise SimulationError(f"{telemetry.source}: {e}") from None
+                t_fail, message = e.args
+                row = int(np.searchsorted(t, t_fail, side="right")) - 1
+                raise SimulationError(f"{telemetry.source}: row {max(row, 0)} (t = {t_fail:.3f} s): {message}") from None
             done += n
             update(n)
 

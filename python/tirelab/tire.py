@@ -356,7 +356,7 @@ class Tire:
         return [w * x / sum(rel) for x in rel]
 
     def core_config(self, *, ribs: int | None, sectors: int, dt: float, initial_temperature: float,
-                    initial_air_temperature: float) -> dict:
+                    initial_air_temperature: float, fixed_inner_air: bool = False) -> dict:
         """The model description the Rust core reads (SI)."""
         s, g, he = self.spec, self.spec.geometry, self.spec.heat_exchange
         if s.contact_patch.model == "map":
@@ -406,7 +406,7 @@ class Tire:
                 "set_pressure_abs": s.inflation.pressure + s.inflation.ambient_pressure,
                 "set_temperature": s.inflation.set_temperature,
                 "ambient_pressure": s.inflation.ambient_pressure,
-                "fixed_temperature": False,
+                "fixed_temperature": fixed_inner_air,
             },
             "initial_temperature": initial_temperature,
             "initial_air_temperature": initial_air_temperature,

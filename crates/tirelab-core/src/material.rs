@@ -25,10 +25,6 @@ fn segment(xs: &[f64], x: f64) -> usize {
 }
 
 impl PropertyTable {
-    pub fn constant(value: f64) -> Self {
-        Self { temperature: vec![293.15], value: vec![value] }
-    }
-
     fn validate(&self, what: &str) -> Result<(), ConfigError> {
         let bad = |msg: &str| Err(ConfigError::new(what, msg));
         if self.temperature.is_empty() || self.temperature.len() != self.value.len() {
@@ -41,21 +37,6 @@ impl PropertyTable {
             return bad("temperatures (K) and values must be finite and positive");
         }
         Ok(())
-    }
-
-    /// Linear interpolation, constant beyond the ends.
-    #[inline]
-    pub fn at(&self, t: f64) -> f64 {
-        let (ts, vs) = (&self.temperature, &self.value);
-        let n = ts.len();
-        if t <= ts[0] {
-            return vs[0];
-        }
-        if t >= ts[n - 1] {
-            return vs[n - 1];
-        }
-        let i = segment(ts, t);
-        vs[i] + (vs[i + 1] - vs[i]) * (t - ts[i]) / (ts[i + 1] - ts[i])
     }
 }
 
@@ -190,16 +171,17 @@ mod tests {
         Material {
             density: 1100.0,
             specific_heat: PropertyTable { temperature: vec![273.0, 373.0, 423.0], value: vec![1400.0, 1900.0, 2000.0] },
-            conductivity: PropertyTable::constant(0.25),
+            conductivity: PropertyTable { temperature: vec![293.15], value: vec![0.25] },
         }
     }
 
     #[test]
     fn table_interpolates_and_holds_ends() {
-        let p = PropertyTable { temperature: vec![300.0, 400.0], value: vec![1.0, 3.0] };
-        assert_eq!(p.at(250.0), 1.0);
-        assert_eq!(p.at(350.0), 2.0);
-        assert_eq!(p.at(500.0), 3.0);
+        let k = PropertyTable { temperature: vec![300.0, 400.0, 500.0], value: vec![1.0, 3.0, 4.0] };
+        let m = Enthalpy::new(&Material { density: 1.0, specific_heat: k.clone(), conductivity: k });
+        for (t, v) in [(250.0, 1.0), (350.0, 2.0), (450.0, 3.5), (600.0, 4.0)] {
+            assert!((m.conductivity(t) - v).abs() < 1e-12 && (m.capacity(t) - v).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -286,25 +286,23 @@ impl ThermalModel {
     /// keep every cell a convex mix of its neighbours (no new extrema), with
     /// the lowest heat capacity and highest conductivity of each material.
     pub fn explicit_dt_limit(&self) -> f64 {
-        let mut limit = f64::INFINITY;
-        for (layer, l) in self.cfg.layers.iter().enumerate() {
+        let dy_min = self.dy.iter().cloned().fold(f64::INFINITY, f64::min);
+        let mut rate = 0.0; // sum of 2/h^2 over the explicit directions
+        if self.ny > 1 {
+            rate += 2.0 / (dy_min * dy_min);
+        }
+        if self.ns > 1 {
+            rate += 2.0 / (self.dx * self.dx);
+        }
+        if rate == 0.0 {
+            return f64::INFINITY;
+        }
+        self.cfg.layers.iter().map(|l| {
             let m = &l.material;
             let c_min = m.density * m.specific_heat.value.iter().cloned().fold(f64::INFINITY, f64::min);
             let k_max = m.conductivity.value.iter().cloned().fold(0.0, f64::max);
-            let _ = layer;
-            let dy_min = self.dy.iter().cloned().fold(f64::INFINITY, f64::min);
-            let mut rate = 0.0;
-            if self.ny > 1 {
-                rate += 2.0 / (dy_min * dy_min);
-            }
-            if self.ns > 1 {
-                rate += 2.0 / (self.dx * self.dx);
-            }
-            if rate > 0.0 {
-                limit = limit.min(c_min / (k_max * rate));
-            }
-        }
-        limit
+            c_min / (k_max * rate)
+        }).fold(f64::INFINITY, f64::min)
     }
 
     #[inline]
@@ -312,20 +310,14 @@ impl ThermalModel {
         k * self.ny * self.ns + j * self.ns + s
     }
 
-    fn cell_volume(&self, j: usize, k: usize) -> f64 {
-        self.dx * self.dy[j] * self.dz[k]
-    }
-
     /// Heat content of the tire (and of the inner air unless it is held
     /// fixed), J, relative to each material's reference temperature.
     pub fn stored_energy(&self) -> f64 {
+        let ncol = self.ny * self.ns;
         let mut e = 0.0;
-        for j in 0..self.ny {
-            for s in 0..self.ns {
-                for k in 0..self.nz {
-                    e += self.h[self.idx(j, s, k)] * self.cell_volume(j, k);
-                }
-            }
+        for k in 0..self.nz {
+            let h = &self.h[k * ncol..(k + 1) * ncol];
+            e += self.dz[k] * h.iter().zip(&self.col_area).map(|(h, a)| h * a).sum::<f64>();
         }
         if !self.cfg.inner_air.fixed_temperature {
             e += self.air_mass * CV_AIR * self.air_temperature;
@@ -705,29 +697,32 @@ impl ThermalModel {
     }
 
     fn record(&self, out: &mut Outputs) {
-        let mut layer_sum = [0.0; N_LAYERS];
-        let mut layer_w = [0.0; N_LAYERS];
+        // One pass over the rows (node-major): per rib and layer, sums of T dz.
+        let (ny, ns, ncol) = (self.ny, self.ns, self.ny * self.ns);
         let row = out.ribs.len();
-        out.ribs.resize(row + self.ny * N_LAYERS, 0.0);
-        for j in 0..self.ny {
-            let mut rib_sum = [0.0; N_LAYERS];
-            let mut rib_w = [0.0; N_LAYERS];
-            for s in 0..self.ns {
-                for k in 0..self.nz {
-                    let l = self.node_layer[k];
-                    let t = self.temp[self.idx(j, s, k)];
-                    rib_sum[l] += t * self.dz[k];
-                    rib_w[l] += self.dz[k];
-                }
+        out.ribs.resize(row + ny * N_LAYERS, 0.0);
+        let ribs = &mut out.ribs[row..];
+        let mut depth = [0.0; N_LAYERS];
+        for k in 0..self.nz {
+            let l = self.node_layer[k];
+            depth[l] += self.dz[k];
+            let temps = &self.temp[k * ncol..(k + 1) * ncol];
+            for j in 0..ny {
+                let sum: f64 = temps[j * ns..(j + 1) * ns].iter().sum();
+                ribs[j * N_LAYERS + l] += sum * self.dz[k];
             }
+        }
+        let width: f64 = self.dy.iter().sum();
+        let mut layer_mean = [0.0; N_LAYERS];
+        for j in 0..ny {
             for l in 0..N_LAYERS {
-                out.ribs[row + j * N_LAYERS + l] = rib_sum[l] / rib_w[l];
-                layer_sum[l] += rib_sum[l] * self.dy[j];
-                layer_w[l] += rib_w[l] * self.dy[j];
+                let v = &mut ribs[j * N_LAYERS + l];
+                *v /= depth[l] * ns as f64;
+                layer_mean[l] += *v * self.dy[j] / width;
             }
         }
         out.t.push(self.time);
-        out.layers.extend((0..N_LAYERS).map(|l| layer_sum[l] / layer_w[l]));
+        out.layers.extend(layer_mean);
         out.inner_air_temperature.push(self.air_temperature);
         out.inner_air_pressure.push(self.inner_air_pressure());
         out.energy.extend(self.energy().as_array());

@@ -47,8 +47,9 @@ impl ThermalStepper {
         let inputs = Inputs { t, channels: cols.try_into().expect("11 channels") };
         self.model.reserve(&mut self.out, reserve_rows);
         let (model, out) = (&mut self.model, &mut self.out);
+        // A step error carries its time, so that Python can name the telemetry row.
         py.allow_threads(|| model.run(&inputs, n_steps, output_every, out))
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+            .map_err(|e| PyRuntimeError::new_err((e.t, e.message)))
     }
 
     /// One step for co-simulation, inputs in SI.
@@ -69,7 +70,7 @@ impl ThermalStepper {
         t_track: f64,
     ) -> PyResult<()> {
         let u = Sample { fz, fx, fy, vx, vy, slip_ratio, slip_angle, omega, camber, t_air, t_track };
-        self.model.step(&u).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+        self.model.step(&u).map_err(|e| PyRuntimeError::new_err((e.t, e.message)))
     }
 
     /// The recorded outputs so far, as numpy arrays; clears the record.
