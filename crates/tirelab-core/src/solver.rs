@@ -135,6 +135,54 @@ pub struct Outputs {
     pub patch: Vec<f64>,
 }
 
+/// The contact patch as the step uses it (patch length and width on the
+/// tread, and the share of that rectangle that touches the road).
+#[derive(Debug, Clone, Copy, Default)]
+struct Contact {
+    length: f64,
+    width: f64,
+    area_density: f64,
+}
+
+/// Heat-exchange coefficients of one step, W/(m^2 K).
+#[derive(Debug, Clone, Copy)]
+struct Exchange {
+    outside: f64,
+    road: f64,
+    inside: f64,
+}
+
+/// Heat generated in the tire during one step, W.
+struct Sources {
+    friction: f64,
+    sel: f64,
+}
+
+/// Friction power into the tire (paper eq. 8): sliding power of the global
+/// forces, each direction in magnitude, times the share that enters the tire.
+fn friction_power(cfg: &ThermalConfig, u: &Sample) -> f64 {
+    cfg.friction.as_ref().map_or(0.0, |f| {
+        let slide_x = (u.slip_ratio * u.vx).abs();
+        let slide_y = (u.slip_angle.tan() * u.vx).abs();
+        f.share_to_tire * ((u.fx * slide_x).abs() + (u.fy * slide_y).abs())
+    })
+}
+
+/// Strain energy loss (paper eq. 9): SAE J2452 rolling resistance times speed,
+/// with the camber gain, plus the hysteresis of the tangential carcass deflection.
+fn strain_energy_loss(cfg: &ThermalConfig, u: &Sample, p_gauge: f64) -> f64 {
+    cfg.strain_energy_loss.as_ref().map_or(0.0, |s| {
+        let v = u.vx.abs();
+        let p_rel = (p_gauge / s.p_ref).max(0.05);
+        let rolling = p_rel.powf(s.alpha) * (u.fz / s.fz_ref).powf(s.beta) * s.fz_ref * (s.a + s.b * v + s.c * v * v)
+            * v
+            * (1.0 + s.camber_gain * u.camber.sin().powi(2));
+        let tangential = s.loss_factor * u.omega.abs() / (2.0 * PI)
+            * (u.fx * u.fx / (2.0 * s.stiffness_x) + u.fy * u.fy / (2.0 * s.stiffness_y));
+        rolling + tangential
+    })
+}
+
 pub struct ThermalModel {
     cfg: ThermalConfig,
     ny: usize,
@@ -394,122 +442,126 @@ impl ThermalModel {
 
     /// Advances the model by one step of dt under the inputs `u`.
     pub fn step(&mut self, u: &Sample) -> Result<(), StepError> {
-        let dt = self.cfg.dt;
-        let (ny, ns, nz) = (self.ny, self.ns, self.nz);
-        let err = |t: f64, m: String| StepError { t, message: m };
         let p_gauge = self.inner_air_pressure() - self.cfg.inner_air.ambient_pressure;
+        let contact = self.place_patch(u, p_gauge)?;
+        let sources = Sources {
+            friction: if contact.is_some() { friction_power(&self.cfg, u) } else { 0.0 },
+            sel: if contact.is_some() { strain_energy_loss(&self.cfg, u, p_gauge) } else { 0.0 },
+        };
+        let h = self.exchange_coefficients(u);
+        self.update_properties();
+        self.boundary_conductances(contact.unwrap_or_default(), h);
+        self.radial_faces();
+        let (t_air_new, power) = self.radial_sweep(u, &sources);
+        self.in_plane_fluxes();
+        self.commit();
+        self.air_temperature = t_air_new;
 
-        // Contact patch, its lateral shares over the ribs and mean overlaps with the sectors.
-        let patch = self.cfg.patch.evaluate(u.fz, p_gauge, u.camber).map_err(|m| err(self.time, m))?;
-        let du = u.omega * self.cfg.geometry.unloaded_radius * dt;
-        let mut area_density = 0.0;
-        let mut patch_length = 1.0;
-        let mut patch_width = 0.0;
+        let dt = self.cfg.dt;
+        let e = &mut self.energy;
+        e.friction += power[0] * dt;
+        e.strain_energy_loss += power[1] * dt;
+        e.road_conduction += power[2] * dt;
+        e.outside_convection += power[3] * dt;
+        e.inside_convection += power[4] * dt;
+        self.time += dt;
+        Ok(())
+    }
+
+    /// Places the contact patch: lateral shares over the ribs and mean
+    /// overlaps with the sectors over this step; None when not loaded.
+    fn place_patch(&mut self, u: &Sample, p_gauge: f64) -> Result<Option<Contact>, StepError> {
+        let patch = self.cfg.patch.evaluate(u.fz, p_gauge, u.camber).map_err(|message| StepError { t: self.time, message })?;
+        let du = u.omega * self.cfg.geometry.unloaded_radius * self.cfg.dt;
         self.last_patch = [0.0; 4];
-        if let Some(p) = patch {
+        let contact = patch.map(|p| {
             let w = self.cfg.geometry.tread_width;
             let b = p.width.min(w);
             let yc = p.y_centre.clamp(-0.5 * w + 0.5 * b, 0.5 * w - 0.5 * b);
-            for j in 0..ny {
+            for j in 0..self.ny {
                 let (hi, lo) = (self.y_edges[j], self.y_edges[j + 1]);
                 self.share_y[j] = ((yc + 0.5 * b).min(hi) - (yc - 0.5 * b).max(lo)).max(0.0) / b;
             }
             let l = p.length.min(0.5 * self.circumference);
             sector_overlaps(self.patch_u, du, l, self.circumference, &mut self.overlap_s);
-            patch_length = l;
-            patch_width = b;
-            area_density = (p.area / (l * b)).min(1.0);
+            let area_density = (p.area / (l * b)).min(1.0);
             self.last_patch = [l, b, area_density * l * b, yc];
-        } else {
+            Contact { length: l, width: b, area_density }
+        });
+        if contact.is_none() {
             self.share_y.iter_mut().for_each(|x| *x = 0.0);
             self.overlap_s.iter_mut().for_each(|x| *x = 0.0);
         }
         self.patch_u = (self.patch_u + du).rem_euclid(self.circumference);
-        let in_contact = patch.is_some();
+        Ok(contact)
+    }
 
-        // Heat generation, W.
-        let friction_power = match (&self.cfg.friction, in_contact) {
-            (Some(f), true) => {
-                let slide_x = (u.slip_ratio * u.vx).abs();
-                let slide_y = (u.slip_angle.tan() * u.vx).abs();
-                f.share_to_tire * ((u.fx * slide_x).abs() + (u.fy * slide_y).abs())
-            }
-            _ => 0.0,
-        };
-        let sel_power = match (&self.cfg.strain_energy_loss, in_contact) {
-            (Some(s), true) => {
-                let v = u.vx.abs();
-                let p_rel = (p_gauge / s.p_ref).max(0.05);
-                let rolling = p_rel.powf(s.alpha) * (u.fz / s.fz_ref).powf(s.beta) * s.fz_ref * (s.a + s.b * v + s.c * v * v)
-                    * v
-                    * (1.0 + s.camber_gain * u.camber.sin().powi(2));
-                let tangential = s.loss_factor * u.omega.abs() / (2.0 * PI)
-                    * (u.fx * u.fx / (2.0 * s.stiffness_x) + u.fy * u.fy / (2.0 * s.stiffness_y));
-                rolling + tangential
-            }
-            _ => 0.0,
-        };
-
-        // Heat-exchange coefficients, W/(m^2 K).
-        let h_out = match &self.cfg.outside_convection {
+    /// Outside air, road and inner air coefficients, W/(m^2 K).
+    fn exchange_coefficients(&self, u: &Sample) -> Exchange {
+        let outside = match &self.cfg.outside_convection {
             Some(OutsideConvection::Constant { h }) => *h,
             Some(OutsideConvection::Correlation { scale }) => {
-                scale
-                    * cylinder_h(
-                        u.vx,
-                        2.0 * self.cfg.geometry.unloaded_radius,
-                        self.mean_surface_temperature(),
-                        u.t_air,
-                        self.cfg.inner_air.ambient_pressure,
-                    )
+                let d = 2.0 * self.cfg.geometry.unloaded_radius;
+                scale * cylinder_h(u.vx, d, self.mean_surface_temperature(), u.t_air, self.cfg.inner_air.ambient_pressure)
             }
             None => 0.0,
         };
-        let h_road = self.cfg.road_conduction.as_ref().map_or(0.0, |r| r.conductance);
-        let h_in = self.cfg.inside_convection.as_ref().map_or(0.0, |c| c.h0 + c.h1 * u.vx.abs().powf(c.exponent));
+        Exchange {
+            outside,
+            road: self.cfg.road_conduction.as_ref().map_or(0.0, |r| r.conductance),
+            inside: self.cfg.inside_convection.as_ref().map_or(0.0, |c| c.h0 + c.h1 * u.vx.abs().powf(c.exponent)),
+        }
+    }
 
-        // Properties at the start of the step (node-major: row k holds every column).
-        let ncol = ny * ns;
-        let inv_l = 1.0 / patch_length;
-        for k in 0..nz {
-            let layer = self.node_layer[k];
-            let mat = &self.materials[layer];
+    /// Heat capacity and 1/k at the start of the step (node-major: row k holds every column).
+    fn update_properties(&mut self) {
+        let ncol = self.ny * self.ns;
+        for k in 0..self.nz {
+            let mat = &self.materials[self.node_layer[k]];
             let row = k * ncol..(k + 1) * ncol;
             for ((t, cap), rc) in self.temp[row.clone()].iter().zip(&mut self.cap[row.clone()]).zip(&mut self.rcond[row]) {
                 *cap = mat.capacity(*t);
                 *rc = 1.0 / mat.conductivity(*t);
             }
         }
-        // Per-column contact: share of the patch (sources) and contact fraction
-        // of the top face (road conduction instead of outside convection).
-        // The top face exchanges with the road (h_r = contact share * H_c) and
-        // the air (h_o) through its surface temperature, reached from the node
-        // across half a cell (r = dz/2k): the node sees A h / (1 + H r) for
-        // each. H uses the contact share averaged over a revolution, so the
-        // road conductance stays linear in the contact exposure: the sectors of
-        // the rotating tire add up to exactly the averaged tire's value.
-        let bottom = (nz - 1) * ncol;
+    }
+
+    /// Per column: share of the patch (for the sources), and the conductances
+    /// of the top face to road and air and of the bottom face to the inner air.
+    ///
+    /// The top face exchanges with the road (h_r = contact share * H_c) and
+    /// the air (h_o) through its surface temperature, reached from the node
+    /// across half a cell (r = dz/2k): the node sees A h / (1 + H r) for each.
+    /// H uses the contact share averaged over a revolution, so the road
+    /// conductance stays linear in the contact exposure: the sectors of the
+    /// rotating tire add up to exactly the averaged tire's value.
+    fn boundary_conductances(&mut self, contact: Contact, h: Exchange) {
+        let (ny, ns, nz) = (self.ny, self.ns, self.nz);
+        let bottom = (nz - 1) * ny * ns;
         let (half_top, half_bottom) = (0.5 * self.dz[0], 0.5 * self.dz[nz - 1]);
-        let duty = area_density * patch_width * patch_length / self.circumference;
+        let duty = contact.area_density * contact.width * contact.length / self.circumference;
+        let inv_l = if contact.length > 0.0 { 1.0 / contact.length } else { 0.0 };
         for j in 0..ny {
             let contact_mean = (duty * self.share_y[j] / self.dy[j]).min(1.0);
-            let h_face = h_road * contact_mean + h_out * (1.0 - contact_mean);
+            let h_face = h.road * contact_mean + h.outside * (1.0 - contact_mean);
             for s in 0..ns {
                 let c = j * ns + s;
                 let overlap = self.share_y[j] * self.overlap_s[s];
                 self.col_weight[c] = overlap * inv_l;
                 let area = self.col_area[c];
-                let contact = (area_density * patch_width * overlap / area).min(1.0);
-                let r_top = half_top * self.rcond[c];
-                let scale = area / (1.0 + h_face * r_top);
-                self.col_road[c] = h_road * contact * scale;
-                self.col_out[c] = h_out * (1.0 - contact) * scale;
-                self.col_in[c] = area * h_in / (1.0 + h_in * half_bottom * self.rcond[bottom + c]);
+                let share = (contact.area_density * contact.width * overlap / area).min(1.0);
+                let scale = area / (1.0 + h_face * half_top * self.rcond[c]);
+                self.col_road[c] = h.road * share * scale;
+                self.col_out[c] = h.outside * (1.0 - share) * scale;
+                self.col_in[c] = area * h.inside / (1.0 + h.inside * half_bottom * self.rcond[bottom + c]);
             }
         }
+    }
 
-        // Radial conductance of the face above each node (zero at the tread
-        // surface and below the liner, where the boundary terms act instead).
+    /// Radial conductance of the face above each node (zero at the tread
+    /// surface and below the liner, where the boundary terms act instead).
+    fn radial_faces(&mut self) {
+        let (ncol, nz) = (self.ny * self.ns, self.nz);
         self.g_face[..ncol].iter_mut().for_each(|g| *g = 0.0);
         self.g_face[nz * ncol..].iter_mut().for_each(|g| *g = 0.0);
         for k in 1..nz {
@@ -520,14 +572,21 @@ impl ThermalModel {
                 *g = a / (dz0 * r0 + dz1 * r1);
             }
         }
+    }
 
-        // Radial sweep: backward Euler with all sources and boundary exchanges,
-        // a Thomas solve run across all columns at once (forward then back).
+    /// Radial sweep: backward Euler with all sources and boundary exchanges,
+    /// a Thomas solve run across all columns at once, coupled implicitly
+    /// with the inner air. Leaves the result in `lin`; returns the new inner
+    /// air temperature and the step's powers (W: friction, SEL, road,
+    /// outside convection, inside convection).
+    fn radial_sweep(&mut self, u: &Sample, sources: &Sources) -> (f64, [f64; 5]) {
+        let (dt, ncol, nz) = (self.cfg.dt, self.ny * self.ns, self.nz);
+        let bottom = (nz - 1) * ncol;
         let t_air_inner = self.air_temperature;
         for k in 0..nz {
             let layer = self.node_layer[k];
-            let sel_k = sel_power * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer];
-            let src_k = sel_k + if k == 0 { friction_power } else { 0.0 };
+            let sel_k = sources.sel * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer];
+            let src_k = sel_k + if k == 0 { sources.friction } else { 0.0 };
             let cap_k = self.dz[k] / dt;
             let last = if k + 1 == nz { 1.0 } else { 0.0 };
             // Boundary exchanges of this row: road and outside air on top, inner air below.
@@ -591,20 +650,21 @@ impl ThermalModel {
                 *x -= cp * below;
             }
         }
-        let mut e_step = [0.0; 4]; // friction, sel, road, outside convection (W)
         let weight_sum: f64 = self.col_weight.iter().sum();
-        e_step[0] = friction_power * weight_sum;
-        e_step[1] = sel_power * weight_sum * self.sel_weights.iter().sum::<f64>();
-        let mut q_inner = 0.0; // W from the inner air into the liner
+        let mut power = [sources.friction * weight_sum, sources.sel * weight_sum * self.sel_weights.iter().sum::<f64>(), 0.0, 0.0, 0.0];
         for c in 0..ncol {
-            e_step[2] += self.col_road[c] * (u.t_track - self.lin[c]);
-            e_step[3] += self.col_out[c] * (u.t_air - self.lin[c]);
-            q_inner += self.col_in[c] * (t_air_new - self.lin[bottom + c]);
+            power[2] += self.col_road[c] * (u.t_track - self.lin[c]);
+            power[3] += self.col_out[c] * (u.t_air - self.lin[c]);
+            power[4] += self.col_in[c] * (t_air_new - self.lin[bottom + c]);
         }
+        (t_air_new, power)
+    }
 
-        // Lateral and circumferential conduction: explicit face fluxes from the
-        // radially updated field (stable for dt below the limit checked in `new`;
-        // each face flux leaves one cell and enters the other, so energy is exact).
+    /// Lateral and circumferential conduction: explicit face fluxes from the
+    /// radially updated field (stable for dt below the limit checked in `new`;
+    /// each face flux leaves one cell and enters the other, so energy is exact).
+    fn in_plane_fluxes(&mut self) {
+        let (ny, ns, nz, ncol) = (self.ny, self.ns, self.nz, self.ny * self.ns);
         self.flux.iter_mut().for_each(|q| *q = 0.0);
         for k in 0..nz {
             let row = k * ncol..(k + 1) * ncol;
@@ -641,9 +701,12 @@ impl ThermalModel {
                 }
             }
         }
+    }
 
-        // Enthalpy takes exactly the solved heat; temperature follows from it.
-        for k in 0..nz {
+    /// Enthalpy takes exactly the solved heat; temperature follows from it.
+    fn commit(&mut self) {
+        let (dt, ncol) = (self.cfg.dt, self.ny * self.ns);
+        for k in 0..self.nz {
             let mat = &self.materials[self.node_layer[k]];
             let flux_k = dt / self.dz[k];
             let row = k * ncol..(k + 1) * ncol;
@@ -655,17 +718,6 @@ impl ThermalModel {
                 *t = mat.temperature(*h);
             }
         }
-
-        self.air_temperature = t_air_new;
-
-        let e = &mut self.energy;
-        e.friction += e_step[0] * dt;
-        e.strain_energy_loss += e_step[1] * dt;
-        e.road_conduction += e_step[2] * dt;
-        e.outside_convection += e_step[3] * dt;
-        e.inside_convection += q_inner * dt;
-        self.time += dt;
-        Ok(())
     }
 
     /// Runs `n_steps` steps on the input series, recording every
