@@ -29,8 +29,9 @@ def test_semi_infinite_solid_constant_flux(record):
     """Carslaw & Jaeger 2.9: T(z,t) - T0 = (2q/k)[sqrt(at/pi) exp(-z^2/4at) - z/2 erfc(z/(2 sqrt(at)))],
     surface 2q sqrt(t)/(e sqrt(pi)). 12 mm slab of 0.1 mm cells, 20 s: the
     heat reaches 4 sqrt(at) = 7 mm, so the far side stays at T0.
-    Tolerance 0.5 % of the rise: backward Euler with dt = 5 ms is first order
-    in time, its error at the first cell is ~dt/(2t) of the rise early on."""
+    Tolerance 0.1 % of the surface rise: backward Euler with dt = 5 ms is
+    first order in time (error ~dt/(2t) early on, 1e-4 at 20 s), the 0.1 mm
+    cells second order in space."""
     tire = slab_tire(2.0, 20, materials={"slab": material(K, RHO, C)}, on=("friction",),
                      **{"heat_exchange.friction.share_to_tire": 1.0})
     duration = 20.0
@@ -41,7 +42,7 @@ def test_semi_infinite_solid_constant_flux(record):
     s = math.sqrt(ALPHA * duration)
     exact = 2 * q / K * (s / math.sqrt(math.pi) * np.exp(-depth**2 / (4 * s * s)) - depth / 2 * erfc(depth / (2 * s)))
     surface = 2 * q * math.sqrt(duration) / (math.sqrt(K * RHO * C) * math.sqrt(math.pi))
-    record("semi-infinite solid, constant flux (profile, 20 s)", np.max(np.abs(rise - exact)) / surface, 0.005, "rel")
+    record("semi-infinite solid, constant flux (profile, 20 s)", np.max(np.abs(rise - exact)) / surface, 1e-3, "rel")
     assert abs(rise[-1]) < 1e-3 * surface  # far side untouched
     assert_energy_closes(res)
 
@@ -59,7 +60,7 @@ def biot_series(bi, fo, x_over_l, terms=60):
 
 def test_slab_adiabatic_and_convective_faces(record):
     """Incropera 5.5: cooling slab, Bi = hL/k = 2, compared at Fo = 0.45 over
-    the whole profile. Tolerance 0.1 % of the initial difference: 60 cells
+    the whole profile. Tolerance 0.05 % of the initial difference: 60 cells
     (spatial error ~(dz/L)^2) and dt = 0.1 s (temporal error ~dt*zeta^2*a/L^2)."""
     h, length = 50.0, 0.010
     tire = slab_tire(length * 1e3 / 6, 10, materials={"slab": material(K, RHO, C)}, on=("outside_convection",),
@@ -69,7 +70,7 @@ def test_slab_adiabatic_and_convective_faces(record):
     res = tirelab.simulate_thermal(tire, constant_telemetry(t_end, T_air=t_inf), dt=0.1, initial_temperature=t_i)
     depth, temp = node_profile(res)
     exact = t_inf + (t_i - t_inf) * biot_series(h * length / K, ALPHA * t_end / length**2, (length - depth) / length)
-    record("slab, adiabatic + convective faces, Bi = 2, Fo = 0.45", np.max(np.abs(temp - exact)) / (t_i - t_inf), 0.001, "rel")
+    record("slab, adiabatic + convective faces, Bi = 2, Fo = 0.45", np.max(np.abs(temp - exact)) / (t_i - t_inf), 5e-4, "rel")
     assert_energy_closes(res)
 
 
@@ -105,7 +106,7 @@ def test_uniform_generation_steady_profile(record):
     convection h at the tread: T = T_inf + q'''L/h + q'''(L^2 - x^2)/(2k).
     Road conduction with the same h and a track at air temperature makes the
     whole top face convective. Finite volumes are exact at the nodes but for
-    the mean-of-cell offset q'''dz^2/(24k); tolerance 0.2 % of the rise."""
+    the mean-of-cell offset q'''dz^2/(24k); tolerance 0.05 % of the rise."""
     h, length, a, fz_ref, v = 30.0, 0.012, 0.01, 1000.0, 20.0
     tire = slab_tire(2.0, 8, materials={"slab": material(K, RHO, C)},
                      on=("strain_energy_loss", "outside_convection", "road_conduction"),
@@ -126,14 +127,14 @@ def test_uniform_generation_steady_profile(record):
     x = length - depth
     exact = t_inf + qv * length / h + qv * (length**2 - x**2) / (2 * K)
     rise = exact.max() - t_inf
-    record("uniform volumetric generation, steady", np.max(np.abs(temp - exact)) / rise, 0.002, "rel")
+    record("uniform volumetric generation, steady", np.max(np.abs(temp - exact)) / rise, 5e-4, "rel")
     assert_energy_closes(res)
 
 
 def test_linear_conductivity_steady_kirchhoff(record):
     """k(T) = k0 (1 + b (T - T0)) from 20 to 120 degC (0.2 -> 0.4 W/mK),
     constant flux in at the tread, inner air held at 20 degC through h2.
-    Kirchhoff: U(T) = int k dT is linear in depth. Tolerance 0.1 % of the
+    Kirchhoff: U(T) = int k dT is linear in depth. Tolerance 0.05 % of the
     rise: harmonic face means of node conductivities are second order."""
     k_table = [[20, 0.2], [120, 0.4]]
     h2, power = 200.0, 300.0
@@ -154,5 +155,5 @@ def test_linear_conductivity_steady_kirchhoff(record):
     d = (-1 + np.sqrt(1 + 2 * b * target / k0)) / b
     exact = t0 + d
     assert exact.max() < 393.15  # stays on the table's linear part
-    record("linear k(T), steady (Kirchhoff)", np.max(np.abs(temp - exact)) / (exact.max() - t0), 1e-3, "rel")
+    record("linear k(T), steady (Kirchhoff)", np.max(np.abs(temp - exact)) / (exact.max() - t0), 5e-4, "rel")
     assert_energy_closes(res)
