@@ -37,6 +37,10 @@ def test_generate_then_run(tmp_path):
     summary = json.loads((tmp_path / "res" / "summary.json").read_text())
     assert summary["ribs"] == 8
     assert summary["layers"]["T_tread_core"]["peak[degC]"] >= 59.0
+    r = tirelab("thermal", tel, "--tire", "front_120_70_ZR17", "--out", tmp_path / "rot", "--ribs", "4", "--sectors", "36",
+                "--no-figures")
+    assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "rot" / "summary.json").read_text())["mode"] == "rotating"
     r = tirelab("telemetry", "slalom", "--out", tmp_path / "s.csv", "--wheel", "both", "--duration", "5 s", "--line", "wide")
     assert r.returncode == 0 and (tmp_path / "s_front.csv").exists() and (tmp_path / "s_rear.csv").exists()
     r = tirelab("telemetry", "straight", "--out", tmp_path / "st.csv", "--top-speed", "80 km/h")

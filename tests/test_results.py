@@ -95,3 +95,16 @@ def test_stepper_for_co_simulation_matches_the_series_run():
                              T_track=u["t_track"])
     b = tirelab.simulate_thermal(tire, tel, ribs=4, initial_temperature=300.0)
     assert np.allclose(a.temperatures(), b.final.to_numpy(), rtol=0, atol=1e-9)
+
+
+def test_progress_bar_and_rotating_mode_run(capsys):
+    tel = tirelab.maneuvers.corner(duration=12.0)["rear"]
+    res = tirelab.simulate_thermal("rear_180_55_ZR17", tel, ribs=4, sectors=24, progress=True)
+    assert res.settings == {"mode": "rotating", "ribs": 4, "sectors": 24, "dt[s]": 0.01}
+    assert res.final.sizes["sector"] == 24
+    assert res.summary()["energy_balance"]["relative_residual"] < 1e-10
+
+
+def test_two_sectors_are_refused():
+    with pytest.raises(tirelab.errors.ParameterError, match="sectors: use 1 .averaged. or at least 3"):
+        tirelab.simulate_thermal("rear_180_55_ZR17", tirelab.maneuvers.corner(duration=1.0)["rear"], sectors=2)
