@@ -106,3 +106,20 @@ def test_grid_convergence(rear, slalom, record):
     record("grid convergence: 8 ribs, 1x nodes, dt 0.1 -> 16 ribs, 2x, 0.05", d1, 0.15)
     record("grid convergence: 16 ribs, 2x nodes, dt 0.05 -> 4x, 0.025", d2, 0.04)
     assert d2 < 0.5 * d1
+
+
+def test_rotating_surface_cools_between_contacts(rear):
+    """Resolved rotation: the tread surface is hottest just behind the patch
+    and cools round the turn (by convection and by conduction inwards), so
+    its circumferential spread exceeds the tread core's, which the slow
+    diffusion smooths; the patch moves towards increasing sector index."""
+    tel = constant_telemetry(3.0, Fz=1500.0, Fx=800.0, vx=20.0, slip_ratio=0.05, omega=20.0 / 0.3149,
+                             T_air=298.15, T_track=298.15)
+    res = tirelab.simulate_thermal(rear.without("strain_energy_loss"), tel, ribs=4, sectors=90, dt=0.002)
+    f = res.final.isel(rib=1)
+    surface = f.isel(node=0).to_numpy()
+    core = f.sel(node=f.layer == "tread_core").mean("node").to_numpy()
+    assert surface.std() > 3 * core.std() > 0
+    # hottest sector is the one the patch has just swept, coolest the one it is about to reach
+    hot = int(np.argmax(surface))
+    assert surface[(hot + 1) % 90] < surface[hot] and surface[(hot - 45) % 90] < surface[hot] - 0.5 * np.ptp(surface)
