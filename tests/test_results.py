@@ -25,6 +25,9 @@ def test_channels_field_and_final_state(result):
     assert result.field.dims == ("t", "rib", "layer") and result.field.sizes["rib"] == 8
     assert result.final.dims == ("rib", "sector", "node")
     assert list(result.field.layer.values) == ["tread_surface", "tread_core", "tread_base", "belt", "plies", "inner_liner"]
+    core = result.summary()["layers"]["T_tread_core"]
+    assert core["peak_rib[degC]"] >= core["peak[degC]"]
+    assert abs(core["peak_rib_y[mm]"]) <= result.tire.spec.geometry.tread_width * 500
     # layer means are the rib means weighted by rib width (equal here)
     assert np.allclose(result.field.mean("rib").sel(layer="tread_core"), c["T_tread_core"], rtol=0, atol=1e-9)
 

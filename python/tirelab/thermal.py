@@ -98,6 +98,17 @@ class ThermalResult:
         w = self.tire.spec.window
         out = {"tire": self.tire.name, "telemetry": self.telemetry.source, **self.settings}
         out.update(window_summary(self.channels, w.lower, w.optimum, w.upper))
+        # The hottest rib of each layer (the band means above average the
+        # shoulders that a lean uses with those that it does not).
+        f = self.field
+        values, y, t = f.to_numpy(), f.y.to_numpy(), f.t.to_numpy()
+        for i, layer in enumerate(LAYERS):
+            t_i, r_i = np.unravel_index(int(np.argmax(values[:, :, i])), values.shape[:2])
+            out["layers"][f"T_{layer}"].update({
+                "peak_rib[degC]": round(float(values[t_i, r_i, i]) - 273.15, 3),
+                "peak_rib_y[mm]": round(float(y[r_i]) * 1e3, 1),
+                "peak_rib_t[s]": round(float(t[t_i]), 3),
+            })
         e = self._energy.iloc[-1]
         throughput = float(self._energy.drop(columns=["stored", "residual"]).abs().iloc[-1].sum())
         out["energy_balance"] = {
