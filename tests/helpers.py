@@ -7,12 +7,11 @@ import numpy as np
 import pandas as pd
 
 import tirelab
+from tirelab.maneuvers import SI_UNITS
+from tirelab.tire import LAYERS
 
-SI_UNITS = {"t": "s", "Fz": "N", "Fx": "N", "Fy": "N", "vx": "m/s", "vy": "m/s", "slip_ratio": "-",
-            "slip_angle": "rad", "omega": "rad/s", "camber": "rad", "T_air": "K", "T_track": "K"}
 DEFAULTS = dict(Fz=0.0, Fx=0.0, Fy=0.0, vx=0.0, vy=0.0, slip_ratio=0.0, slip_angle=0.0, omega=0.0, camber=0.0,
                 T_air=293.15, T_track=293.15)
-LAYERS = ("tread_surface", "tread_core", "tread_base", "belt", "plies", "inner_liner")
 
 
 def constant_telemetry(duration: float, **channels) -> tirelab.Telemetry:

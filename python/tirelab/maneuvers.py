@@ -22,11 +22,12 @@ import numpy as np
 import pandas as pd
 
 from .errors import ParameterError
-from .telemetry import Telemetry
+from .telemetry import CHANNELS, Telemetry
 from .tire import Tire
 
 G = 9.81
 RHO_AIR = 1.2
+SI_UNITS = {name: unit for name, (unit, _, _) in CHANNELS.items()}  # each channel in its SI unit
 
 
 @dataclass(frozen=True)
@@ -126,9 +127,7 @@ def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x,
             "omega": v * (1 + kappa) / r_roll, "camber": camber,
             "T_air": np.full_like(t, cond.t_air), "T_track": np.full_like(t, cond.t_track),
         })
-        units = {"t": "s", "Fz": "N", "Fx": "N", "Fy": "N", "vx": "m/s", "vy": "m/s", "slip_ratio": "-",
-                 "slip_angle": "rad", "omega": "rad/s", "camber": "rad", "T_air": "K", "T_track": "K"}
-        out[wheel] = Telemetry.from_dataframe(df, units=units, source=f"<generated {wheel}>")
+        out[wheel] = Telemetry.from_dataframe(df, units=SI_UNITS, source=f"<generated {wheel}>")
     return out
 
 

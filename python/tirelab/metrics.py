@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-LAYER_CHANNELS = ("T_tread_surface", "T_tread_core", "T_tread_base", "T_belt", "T_plies", "T_inner_liner", "T_inner_air")
+from .tire import LAYERS
+
+LAYER_CHANNELS = tuple(f"T_{layer}" for layer in LAYERS) + ("T_inner_air",)
 
 
 def window_summary(channels: pd.DataFrame, lower: float, optimum: float, upper: float,

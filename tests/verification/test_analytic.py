@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from scipy.special import erfc
 
 import tirelab
-from helpers import assert_energy_closes, band_area, constant_telemetry, material, node_profile, slab_tire
+from helpers import LAYERS, assert_energy_closes, band_area, constant_telemetry, material, node_profile, slab_tire
 
 K, RHO, C = 0.25, 1100.0, 1500.0
 ALPHA = K / (RHO * C)
@@ -117,8 +117,7 @@ def test_uniform_generation_steady_profile(record):
                             "source": "test", "p_ref": "1 bar", "fz_ref": f"{fz_ref} N", "alpha": 0.0, "beta": 0.0,
                             "a": a, "b": "0 s/m", "c": "0 s^2/m^2", "camber_gain": 0.0, "loss_factor": 0.0,
                             "stiffness_x": "100 N/mm", "stiffness_y": "100 N/mm",
-                            "layer_weights": {n: 1.0 for n in
-                                              ("tread_surface", "tread_core", "tread_base", "belt", "plies", "inner_liner")}}})
+                            "layer_weights": {n: 1.0 for n in LAYERS}}})
     t_inf = 293.15
     tel = constant_telemetry(30000.0, Fz=1000.0, vx=v, omega=v / 0.3, T_air=t_inf, T_track=t_inf)
     res = tirelab.simulate_thermal(tire, tel, dt=2.0, initial_temperature=t_inf, output_interval=1000.0)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import tirelab
-from helpers import assert_energy_closes, constant_telemetry
+from helpers import LAYERS, assert_energy_closes, constant_telemetry
 
 REAR = "rear_180_55_ZR17"
 
@@ -100,7 +100,7 @@ def test_grid_convergence(rear, slalom, record):
         return tirelab.simulate_thermal(tire, slalom["rear"], ribs=ribs, dt=dt).channels
 
     coarse, medium, fine = run(8, 1, 0.1), run(16, 2, 0.05), run(16, 4, 0.025)
-    layers = ["T_tread_surface", "T_tread_core", "T_tread_base", "T_belt", "T_plies", "T_inner_liner"]
+    layers = [f"T_{l}" for l in LAYERS]
     d1 = float(np.max(np.abs(coarse[layers].to_numpy() - medium[layers].to_numpy())))
     d2 = float(np.max(np.abs(medium[layers].to_numpy() - fine[layers].to_numpy())))
     record("grid convergence: 8 ribs, 1x nodes, dt 0.1 -> 16 ribs, 2x, 0.05", d1, 0.15)
