@@ -2,12 +2,14 @@
 //!
 //! Grid: ribs (lateral, left shoulder first) x sectors (circumferential) x
 //! radial nodes (tread surface inwards); one cell per node, state stored as
-//! volumetric enthalpy. Each step is backward Euler, split into a radial, a
-//! lateral and a circumferential sweep (each a tridiagonal solve, the last
-//! one cyclic), with conductivity and heat capacity taken at the start of the
-//! step. The enthalpy update uses exactly the fluxes of the linear solves, so
-//! stored energy changes by the time integral of the sources and boundary
-//! fluxes to round-off, whatever dt.
+//! volumetric enthalpy, node-major (cell index k * ribs * sectors + rib *
+//! sectors + sector) so that the radial solve runs across all columns at
+//! once. Each step takes conductivity and heat capacity at its start, solves
+//! the radial conduction with every source and boundary exchange by backward
+//! Euler (implicitly coupled with the inner air), then adds the lateral and
+//! circumferential conduction as explicit face fluxes. The enthalpy update
+//! uses exactly those heat flows, so stored energy changes by the time
+//! integral of the sources and boundary fluxes to round-off, whatever dt.
 
 use std::f64::consts::PI;
 
@@ -198,7 +200,7 @@ pub struct ThermalModel {
     materials: Vec<Enthalpy>,
     sel_weights: [f64; N_LAYERS],
     layer_thickness: [f64; N_LAYERS],
-    /// State: volumetric enthalpy and temperature per cell, index (rib, sector, node).
+    /// State: volumetric enthalpy and temperature per cell (node-major, see `idx`).
     h: Vec<f64>,
     temp: Vec<f64>,
     // Work arrays, allocated once.
