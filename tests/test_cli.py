@@ -43,8 +43,11 @@ def test_generate_then_run(tmp_path):
     assert json.loads((tmp_path / "rot" / "summary.json").read_text())["mode"] == "rotating"
     r = tirelab("telemetry", "slalom", "--out", tmp_path / "s.csv", "--wheel", "both", "--duration", "5 s", "--line", "wide")
     assert r.returncode == 0 and (tmp_path / "s_front.csv").exists() and (tmp_path / "s_rear.csv").exists()
-    r = tirelab("telemetry", "straight", "--out", tmp_path / "st.csv", "--top-speed", "80 km/h")
+    r = tirelab("telemetry", "--t-air", "30 degC", "--t-track", "50 degC", "straight", "--out", tmp_path / "st.csv",
+                "--top-speed", "80 km/h")
     assert r.returncode == 0 and (tmp_path / "st.csv").exists()
+    first = (tmp_path / "st.csv").read_text().splitlines()[1].split(",")
+    assert [float(x) for x in first[-2:]] == pytest.approx([30.0, 50.0])
 
 
 @pytest.mark.parametrize("args, message", [

@@ -94,6 +94,20 @@ def tires_show(name: str = typer.Argument(..., help="shipped tire name or YAML f
     out.print(yaml.safe_dump(Tire.load(name).describe(), sort_keys=False, width=100), markup=False, highlight=False)
 
 
+@telemetry_app.callback()
+def telemetry_conditions(
+    ctx: typer.Context,
+    t_air: str = typer.Option("25 degC", help="ambient air temperature"),
+    t_track: str = typer.Option("35 degC", help="track surface temperature"),
+    rate: float = typer.Option(100.0, help="samples per second"),
+):
+    """Weather and sampling for every maneuver below, e.g. `tirelab telemetry --t-track "45 degC" slalom ...`."""
+    if not rate > 0:
+        raise TirelabError(f"option --rate: {rate} must be positive")
+    ctx.obj = maneuvers.Conditions(t_air=_quantity(t_air, "K", "--t-air"), t_track=_quantity(t_track, "K", "--t-track"),
+                                       rate=rate)
+
+
 def _write_generated(runs: dict[str, Telemetry], path: Path, wheel: Wheel) -> None:
     wheels = ["front", "rear"] if wheel is Wheel.both else [wheel.value]
     for w in wheels:
@@ -104,6 +118,7 @@ def _write_generated(runs: dict[str, Telemetry], path: Path, wheel: Wheel) -> No
 
 @telemetry_app.command("slalom")
 def telemetry_slalom(
+    ctx: typer.Context,
     out_file: Path = typer.Option(..., "--out", help="output .csv or .parquet"),
     speed: str = typer.Option("60 km/h", help="constant speed"),
     cone_spacing: str = typer.Option("20 m", help="distance between cones"),
@@ -114,12 +129,13 @@ def telemetry_slalom(
     """Slalom through cones at constant speed."""
     line_value = line if line in maneuvers.LINES else _quantity(line, "m", "--line")
     runs = maneuvers.slalom(speed=_quantity(speed, "m/s", "--speed"), cone_spacing=_quantity(cone_spacing, "m", "--cone-spacing"),
-                            line=line_value, duration=_quantity(duration, "s", "--duration"))
+                            line=line_value, duration=_quantity(duration, "s", "--duration"), conditions=ctx.obj)
     _write_generated(runs, out_file, wheel)
 
 
 @telemetry_app.command("corner")
 def telemetry_corner(
+    ctx: typer.Context,
     out_file: Path = typer.Option(..., "--out", help="output .csv or .parquet"),
     speed: str = typer.Option("60 km/h"),
     radius: str = typer.Option("30 m"),
@@ -129,12 +145,13 @@ def telemetry_corner(
 ):
     """Steady cornering on a circle."""
     runs = maneuvers.corner(speed=_quantity(speed, "m/s", "--speed"), radius=_quantity(radius, "m", "--radius"),
-                            duration=_quantity(duration, "s", "--duration"), direction=direction)
+                            duration=_quantity(duration, "s", "--duration"), direction=direction, conditions=ctx.obj)
     _write_generated(runs, out_file, wheel)
 
 
 @telemetry_app.command("straight")
 def telemetry_straight(
+    ctx: typer.Context,
     out_file: Path = typer.Option(..., "--out", help="output .csv or .parquet"),
     top_speed: str = typer.Option("100 km/h"),
     acceleration: str = typer.Option("4 m/s^2"),
@@ -145,7 +162,8 @@ def telemetry_straight(
     """Straight-line acceleration from rest, then braking to rest."""
     runs = maneuvers.straight(top_speed=_quantity(top_speed, "m/s", "--top-speed"),
                               acceleration=_quantity(acceleration, "m/s^2", "--acceleration"),
-                              braking=_quantity(braking, "m/s^2", "--braking"), hold=_quantity(hold, "s", "--hold"))
+                              braking=_quantity(braking, "m/s^2", "--braking"), hold=_quantity(hold, "s", "--hold"),
+                              conditions=ctx.obj)
     _write_generated(runs, out_file, wheel)
 
 
