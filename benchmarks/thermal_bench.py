@@ -41,7 +41,6 @@ def run_case(telemetry_path: str, mode: str) -> dict:
     tel = tirelab.Telemetry.read(telemetry_path)
     warm = tirelab.Telemetry(tel.data.iloc[:101], tel.source)  # first-call costs (imports, caches) out of the timing
     tirelab.simulate_thermal(tire, warm, ribs=16, sectors=MODES[mode])
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     # The machine is shared and noisy: the fastest of three runs (one for runs over 20 s).
     wall = float("inf")
     for _ in range(3):
@@ -55,7 +54,6 @@ def run_case(telemetry_path: str, mode: str) -> dict:
     return {
         "dt": dt, "nodes": nodes, "wall": wall, "sim": tel.duration,
         "ns_per_node": wall / (tel.duration / dt * nodes) * 1e9,
-        "rss_before_mib": before / 1024,
         "telemetry_mib": tel.data.memory_usage().sum() / 2**20,
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "result_mib": (res.channels.memory_usage().sum() + res.field.nbytes + res.energy_balance().memory_usage().sum()) / 2**20,

@@ -364,8 +364,6 @@ class Tire:
         else:
             patch = {
                 "model": "toroidal",
-                "unloaded_radius": g.unloaded_radius,
-                "crown_radius": g.crown_radius,
                 "kz0": s.contact_patch.stiffness_at_zero_pressure,
                 "kz_per_pa": s.contact_patch.stiffness_per_bar / 1e5,
             }

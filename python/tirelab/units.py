@@ -68,7 +68,3 @@ def quantity_to_si(text, si_unit: str) -> float:
         return float(q.to(dst).magnitude)
     except pint.errors.DimensionalityError as e:
         raise ValueError(f"'{text}' is not a quantity of {dst.dimensionality}") from e
-
-
-def kelvin_to_celsius(t):
-    return np.asarray(t) - 273.15

@@ -120,9 +120,8 @@ fn non_negative(key: &str, v: f64) -> Result<(), ConfigError> {
 
 impl ThermalConfig {
     pub fn from_json(text: &str) -> Result<Self, ConfigError> {
-        let cfg: Self = serde_json::from_str(text).map_err(|e| ConfigError::new("config", &e.to_string()))?;
-        cfg.validate()?;
-        Ok(cfg)
+        // Validated where a model is built (ThermalModel::new), not here too.
+        serde_json::from_str(text).map_err(|e| ConfigError::new("config", &e.to_string()))
     }
 
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -130,6 +129,9 @@ impl ThermalConfig {
         positive("geometry.unloaded_radius", g.unloaded_radius)?;
         positive("geometry.crown_radius", g.crown_radius)?;
         positive("geometry.tread_width", g.tread_width)?;
+        if g.crown_radius >= g.unloaded_radius {
+            return Err(ConfigError::new("geometry.crown_radius", "must be smaller than unloaded_radius"));
+        }
         if self.layers.len() != N_LAYERS {
             return Err(ConfigError::new("layers", "a tire has exactly six layers"));
         }

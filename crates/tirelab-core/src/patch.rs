@@ -3,6 +3,7 @@
 
 use serde::Deserialize;
 
+use crate::config::Geometry;
 use crate::ConfigError;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,9 +19,9 @@ pub struct Patch {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case")]
 pub enum PatchModel {
-    /// Flat road pressed into the toroidal crown by the deflection
-    /// Fz / (kz0 + kz_per_pa * p_gauge).
-    Toroidal { unloaded_radius: f64, crown_radius: f64, kz0: f64, kz_per_pa: f64 },
+    /// Flat road pressed into the toroidal crown of the tire's geometry by
+    /// the deflection Fz / (kz0 + kz_per_pa * p_gauge).
+    Toroidal { kz0: f64, kz_per_pa: f64 },
     /// Measured footprints on a regular grid (Fz x p_gauge x camber),
     /// values flattened with camber fastest, trilinear interpolation.
     Map {
@@ -57,10 +58,7 @@ fn locate(axis: &[f64], x: f64, clamp: bool, name: &str) -> Result<(usize, f64),
 impl PatchModel {
     pub fn validate(&self) -> Result<(), ConfigError> {
         match self {
-            PatchModel::Toroidal { unloaded_radius, crown_radius, kz0, kz_per_pa } => {
-                if !(*unloaded_radius > *crown_radius && *crown_radius > 0.0) {
-                    return Err(ConfigError::new("patch", "needs unloaded_radius > crown_radius > 0"));
-                }
+            PatchModel::Toroidal { kz0, kz_per_pa } => {
                 if !(*kz0 > 0.0 && *kz_per_pa >= 0.0) {
                     return Err(ConfigError::new("patch.vertical_stiffness", "needs kz0 > 0 and kz_per_pa >= 0"));
                 }
@@ -83,18 +81,18 @@ impl PatchModel {
     }
 
     /// The patch, or None when the wheel is not loaded (Fz <= 0).
-    pub fn evaluate(&self, fz: f64, p_gauge: f64, camber: f64) -> Result<Option<Patch>, String> {
+    pub fn evaluate(&self, geometry: &Geometry, fz: f64, p_gauge: f64, camber: f64) -> Result<Option<Patch>, String> {
         if !(fz > 0.0) {
             return Ok(None);
         }
         match self {
-            PatchModel::Toroidal { unloaded_radius, crown_radius, kz0, kz_per_pa } => {
+            PatchModel::Toroidal { kz0, kz_per_pa } => {
                 let deflection = fz / (kz0 + kz_per_pa * p_gauge.max(0.0));
                 let cos_g = camber.cos().max(0.087); // beyond 85 deg the formula has no meaning
-                let rc = *crown_radius;
+                let rc = geometry.crown_radius;
                 // Normal curvature radius of the torus along the rolling direction at the
                 // point whose normal is vertical (latitude = camber).
-                let rho_x = (unloaded_radius - rc + rc * cos_g) / cos_g;
+                let rho_x = (geometry.unloaded_radius - rc + rc * cos_g) / cos_g;
                 let length = 2.0 * (2.0 * rho_x * deflection).sqrt();
                 let width = 2.0 * (2.0 * rc * deflection).sqrt();
                 Ok(Some(Patch {
@@ -142,22 +140,24 @@ impl PatchModel {
 mod tests {
     use super::*;
 
+    const GEOMETRY: Geometry = Geometry { unloaded_radius: 0.3, crown_radius: 0.1, tread_width: 0.2 };
+
     #[test]
     fn toroidal_patch_at_zero_camber_is_an_ellipse_of_chords() {
-        let m = PatchModel::Toroidal { unloaded_radius: 0.3, crown_radius: 0.1, kz0: 2e5, kz_per_pa: 0.0 };
-        let p = m.evaluate(2000.0, 2e5, 0.0).unwrap().unwrap();
+        let m = PatchModel::Toroidal { kz0: 2e5, kz_per_pa: 0.0 };
+        let p = m.evaluate(&GEOMETRY, 2000.0, 2e5, 0.0).unwrap().unwrap();
         let d = 0.01;
         assert!((p.length - 2.0 * (2.0 * 0.3 * d as f64).sqrt()).abs() < 1e-12);
         assert!((p.width - 2.0 * (2.0 * 0.1 * d as f64).sqrt()).abs() < 1e-12);
         assert_eq!(p.y_centre, 0.0);
-        assert!(m.evaluate(0.0, 2e5, 0.0).unwrap().is_none());
+        assert!(m.evaluate(&GEOMETRY, 0.0, 2e5, 0.0).unwrap().is_none());
     }
 
     #[test]
     fn right_lean_moves_patch_right() {
-        let m = PatchModel::Toroidal { unloaded_radius: 0.3, crown_radius: 0.1, kz0: 2e5, kz_per_pa: 0.0 };
-        let r = m.evaluate(1000.0, 2e5, 0.5).unwrap().unwrap();
-        let l = m.evaluate(1000.0, 2e5, -0.5).unwrap().unwrap();
+        let m = PatchModel::Toroidal { kz0: 2e5, kz_per_pa: 0.0 };
+        let r = m.evaluate(&GEOMETRY, 1000.0, 2e5, 0.5).unwrap().unwrap();
+        let l = m.evaluate(&GEOMETRY, 1000.0, 2e5, -0.5).unwrap().unwrap();
         assert!(r.y_centre < 0.0 && (r.y_centre + l.y_centre).abs() < 1e-15);
     }
 
@@ -173,8 +173,8 @@ mod tests {
             y_centre: vec![0.0, 0.0],
             clamp: false,
         };
-        let p = m.evaluate(1500.0, 2e5, 0.0).unwrap().unwrap();
+        let p = m.evaluate(&GEOMETRY, 1500.0, 2e5, 0.0).unwrap().unwrap();
         assert!((p.length - 0.15).abs() < 1e-12);
-        assert!(m.evaluate(2500.0, 2e5, 0.0).is_err());
+        assert!(m.evaluate(&GEOMETRY, 2500.0, 2e5, 0.0).is_err());
     }
 }

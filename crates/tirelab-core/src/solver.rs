@@ -116,7 +116,7 @@ impl Energy {
     pub const NAMES: [&'static str; 6] =
         ["stored", "friction", "strain_energy_loss", "road_conduction", "outside_convection", "inside_convection"];
 
-    fn as_array(&self) -> [f64; 6] {
+    pub fn as_array(&self) -> [f64; 6] {
         [self.stored, self.friction, self.strain_energy_loss, self.road_conduction, self.outside_convection, self.inside_convection]
     }
 }
@@ -473,7 +473,7 @@ impl ThermalModel {
     /// Places the contact patch: lateral shares over the ribs and mean
     /// overlaps with the sectors over this step; None when not loaded.
     fn place_patch(&mut self, u: &Sample, p_gauge: f64) -> Result<Option<Contact>, StepError> {
-        let patch = self.cfg.patch.evaluate(u.fz, p_gauge, u.camber).map_err(|message| StepError { t: self.time, message })?;
+        let patch = self.cfg.patch.evaluate(&self.cfg.geometry, u.fz, p_gauge, u.camber).map_err(|message| StepError { t: self.time, message })?;
         let du = u.omega * self.cfg.geometry.unloaded_radius * self.cfg.dt;
         self.last_patch = [0.0; 4];
         let contact = patch.map(|p| {
@@ -807,7 +807,7 @@ mod tests {
             rib_widths: vec![0.18 / ribs as f64; ribs],
             sectors,
             dt,
-            patch: PatchModel::Toroidal { unloaded_radius: 0.3, crown_radius: 0.09, kz0: 4e4, kz_per_pa: 0.8 },
+            patch: PatchModel::Toroidal { kz0: 4e4, kz_per_pa: 0.8 },
             friction: Some(Friction { share_to_tire: 0.7 }),
             strain_energy_loss: None,
             road_conduction: Some(RoadConduction { conductance: 5000.0 }),

@@ -108,10 +108,8 @@ impl ThermalStepper {
 
     /// Cumulative energies, J, keyed by Energy::NAMES.
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let e = self.model.energy();
         let d = PyDict::new(py);
-        let values = [e.stored, e.friction, e.strain_energy_loss, e.road_conduction, e.outside_convection, e.inside_convection];
-        for (k, v) in Energy::NAMES.iter().zip(values) {
+        for (k, v) in Energy::NAMES.iter().zip(self.model.energy().as_array()) {
             d.set_item(*k, v)?;
         }
         Ok(d)
