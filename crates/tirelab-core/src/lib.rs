@@ -7,6 +7,7 @@ pub mod config;
 pub mod convection;
 pub mod exposure;
 pub mod material;
+pub mod mf;
 pub mod patch;
 pub mod solver;
 
