@@ -499,20 +499,37 @@ impl MagicFormula {
         let p = &self.p;
         let r0 = p.unloaded_radius;
         if p.fittyp as i64 == 62 {
-            let target = x.fz_user;
-            // Secant iteration on Rl from (0.95 R0, R0), to 1e-9 FNOMIN.
-            let f = |rl: f64| self.fz62(x, omega, r_omega, rl, fx, fy).0 - target;
-            let (mut x0, mut x1) = (0.95 * r0, r0);
-            let (mut y0, mut y1) = (f(x0), f(x1));
-            for _ in 0..60 {
-                if y1.abs() <= 1e-9 * p.fnomin || y1 == y0 {
+            // Fz(Rl) falls as Rl rises: bracket the root between Romega (no
+            // deflection) and half the radius, then Illinois regula falsi to 1e-9 FNOMIN.
+            let f = |rl: f64| self.fz62(x, omega, r_omega, rl, fx, fy).0 - x.fz_user;
+            let (mut lo, mut hi) = (0.5 * r_omega, r_omega);
+            let (mut f_lo, mut f_hi) = (f(lo), f(hi));
+            let mut x1 = if f_lo <= 0.0 { lo } else if f_hi >= 0.0 { hi } else { 0.5 * (lo + hi) };
+            let mut side = 0;
+            for _ in 0..200 {
+                if f_lo <= 0.0 || f_hi >= 0.0 {
                     break;
                 }
-                let x2 = x1 - (x1 - x0) / (y1 - y0) * y1;
-                x0 = x1;
-                y0 = y1;
-                x1 = x2;
-                y1 = f(x1);
+                x1 = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+                let y = f(x1);
+                if y.abs() <= 1e-9 * p.fnomin {
+                    break;
+                }
+                if y > 0.0 {
+                    lo = x1;
+                    f_lo = y;
+                    if side == 1 {
+                        f_hi *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    hi = x1;
+                    f_hi = y;
+                    if side == -1 {
+                        f_lo *= 0.5;
+                    }
+                    side = -1;
+                }
             }
             let rho = self.fz62(x, omega, r_omega, x1, fx, fy).1;
             (if x.fz == 0.0 { 1e-6 } else { rho }, x1)
@@ -634,7 +651,7 @@ impl MagicFormula {
         // On a motorcycle crown the wheel centre stands at r cos(gamma) + y sin(gamma)
         // above the contact point (y, r of the contour), not at R0.
         let (contact_y, r_contact) = self.contour(x.gamma);
-        let rl = rl + r_contact * x.gamma.cos() + contact_y * x.gamma.sin() - r0;
+        let rl = if p.mc_contour_a > 0.0 { rl + r_contact * x.gamma.cos() + contact_y * x.gamma.sin() - r0 } else { rl };
         let cz = x.fz / rho;
         let ncz = p.vertical_stiffness * (1.0 + p.pfz1 * dpi);
         let fz_patch = x.fz_user.min((r0 - p.rim_radius - p.bottom_offst) * ncz).max(0.0);

@@ -6,6 +6,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tirelab_core::solver::{Energy, Outputs, Sample};
+use tirelab_core::mf::{self, MfInput, MfOutput, MfParams, Mode};
 use tirelab_core::{Inputs, ThermalConfig, ThermalModel};
 
 /// The thermal model of one tire, advanced in Rust over whole input series.
@@ -135,9 +136,79 @@ impl ThermalStepper {
     }
 }
 
+/// A Magic Formula 6.1 / 6.2 tire, evaluated over whole arrays in Rust.
+#[pyclass(module = "tirelab._core", name = "MagicFormula")]
+struct PyMagicFormula {
+    mf: mf::MagicFormula,
+}
+
+#[pymethods]
+impl PyMagicFormula {
+    #[new]
+    fn new(params_json: &str) -> PyResult<Self> {
+        let p: MfParams = serde_json::from_str(params_json).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let mf = mf::MagicFormula::new(p).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self { mf })
+    }
+
+    /// Steady-state forces and moments; every input array has the same length.
+    /// Returns the output columns (MfOutput::NAMES) and the clamped-limit bits.
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (fz, kappa, alpha, gamma, vx, pressure, omega, limits = true, alpha_star = true))]
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        fz: PyReadonlyArray1<'py, f64>,
+        kappa: PyReadonlyArray1<'py, f64>,
+        alpha: PyReadonlyArray1<'py, f64>,
+        gamma: PyReadonlyArray1<'py, f64>,
+        vx: PyReadonlyArray1<'py, f64>,
+        pressure: PyReadonlyArray1<'py, f64>,
+        omega: PyReadonlyArray1<'py, f64>,
+        limits: bool,
+        alpha_star: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let cols = [fz.as_slice()?, kappa.as_slice()?, alpha.as_slice()?, gamma.as_slice()?, vx.as_slice()?, pressure.as_slice()?, omega.as_slice()?];
+        let n = cols[0].len();
+        if cols.iter().any(|c| c.len() != n) {
+            return Err(PyValueError::new_err("all inputs must have the same length"));
+        }
+        let mode = Mode { limits, alpha_star };
+        let mut out = vec![0.0; n * MfOutput::NAMES.len()];
+        let mut clamped = vec![0u32; n];
+        py.allow_threads(|| {
+            for (i, row) in out.chunks_exact_mut(MfOutput::NAMES.len()).enumerate() {
+                let u = MfInput { fz: cols[0][i], kappa: cols[1][i], alpha: cols[2][i], gamma: cols[3][i], vx: cols[4][i], pressure: cols[5][i], omega: cols[6][i] };
+                let o = self.mf.evaluate(&u, mode);
+                row.copy_from_slice(&o.as_array());
+                clamped[i] = o.clamped;
+            }
+        });
+        let d = PyDict::new(py);
+        let table = PyArray1::from_vec(py, out).reshape([n, MfOutput::NAMES.len()])?;
+        d.set_item("table", table)?;
+        d.set_item("clamped", clamped.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// Crown contour: lateral contact offset and contact radius at camber gamma.
+    fn contour(&self, gamma: f64) -> (f64, f64) {
+        self.mf.contour(gamma)
+    }
+}
+
+#[pyfunction]
+fn mf_parameter_names() -> Vec<&'static str> {
+    mf::PARAMETER_NAMES.to_vec()
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ThermalStepper>()?;
+    m.add_class::<PyMagicFormula>()?;
+    m.add_function(wrap_pyfunction!(mf_parameter_names, m)?)?;
+    m.add("MF_OUTPUTS", MfOutput::NAMES.to_vec())?;
+    m.add("MF_LIMIT_NAMES", mf::limit::NAMES.to_vec())?;
     m.add("ENERGY_TERMS", Energy::NAMES.to_vec())?;
     m.add("LAYER_NAMES", tirelab_core::LAYER_NAMES.to_vec())?;
     Ok(())

@@ -1,0 +1,142 @@
+"""The Magic Formula 6.1 / 6.2 tire model (Rust core), vectorized over numpy
+arrays.
+
+>>> mf = MagicFormula.load("MagicFormula61_Parameters.tir")
+>>> mf.evaluate(fz=4000, alpha=np.radians(np.linspace(-10, 10, 41)), vx=20)["Fy"]
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import _core
+from .errors import ParameterError
+from .tir import TirFile
+
+OUTPUTS = tuple(_core.MF_OUTPUTS)
+LIMIT_CHECKS = ("warn", "error", "off")
+
+
+class LimitWarning(UserWarning):
+    """An input outside the range of the property file was clamped (MF-Tyre's limit checks)."""
+
+
+def shipped_tir() -> Path:
+    return Path(str(resources.files("tirelab") / "data" / "tir"))
+
+
+class MagicFormula:
+    """A `.tir` property file made into a model. `evaluate` takes SI inputs
+    (N, rad, m/s, Pa, rad/s) as scalars or arrays that broadcast together."""
+
+    def __init__(self, tir: TirFile):
+        self.tir = tir
+        try:
+            self._core = _core.MagicFormula(json.dumps(tir.model_params()))
+        except ValueError as e:
+            raise ParameterError(f"{tir.source}: {e}") from None
+
+    @classmethod
+    def load(cls, name_or_path: str | Path) -> "MagicFormula":
+        """A shipped file by name (see `names()`) or any `.tir` path."""
+        path = Path(name_or_path)
+        if not path.exists():
+            candidate = shipped_tir() / (path.name if path.suffix else f"{path.name}.tir")
+            if not candidate.exists():
+                raise ParameterError(f"{name_or_path}: no such .tir file (shipped: {', '.join(cls.names())})")
+            path = candidate
+        return cls(TirFile.read(path))
+
+    @staticmethod
+    def names() -> list[str]:
+        return sorted(p.stem for p in shipped_tir().glob("*.tir"))
+
+    @property
+    def version(self) -> int:
+        return int(self.tir["FITTYP"])
+
+    def __getitem__(self, key: str):
+        return self.tir[key]
+
+    def with_params(self, **changes: float) -> "MagicFormula":
+        """A copy with some coefficients or scaling factors changed (e.g. LMUY=0.9)."""
+        tir = TirFile(sections={s: dict(v) for s, v in self.tir.sections.items()}, source=self.tir.source,
+                      tables=self.tir.tables)
+        for key, value in changes.items():
+            key = key.upper()
+            section = tir.section_of(key) or "SCALING_COEFFICIENTS"
+            tir.sections.setdefault(section, {})[key] = float(value)
+        tir.validate()
+        return MagicFormula(tir)
+
+    def write(self, path: str | Path) -> Path:
+        return self.tir.write(path)
+
+    def evaluate(self, *, fz, kappa=0.0, alpha=0.0, gamma=0.0, vx=None, pressure=None, omega=None,
+                 limits: str = "warn", alpha_star: bool = True) -> pd.DataFrame:
+        """Steady-state forces, moments and patch quantities, one row per point.
+
+        `limits`: "warn" clamps inputs to the file's ranges with a warning
+        (MF-Tyre's limit checks), "error" raises instead, "off" evaluates the
+        equations as they are. `pressure`/`omega` None means INFLPRES / free
+        rolling at the given slip. Fz <= 0 (a wheel in the air) gives zero forces.
+        """
+        if limits not in LIMIT_CHECKS:
+            raise ParameterError(f"limits: {limits!r} is not one of {', '.join(LIMIT_CHECKS)}")
+        vx = self.tir["LONGVL"] if vx is None else vx
+        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
+                                       (fz, kappa, alpha, gamma, vx, 0.0 if pressure is None else pressure,
+                                        0.0 if omega is None else omega)))
+        names = ("fz", "kappa", "alpha", "gamma", "vx", "pressure", "omega")
+        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
+        for name, a in zip(names, flat):
+            if not np.all(np.isfinite(a)):
+                row = int(np.flatnonzero(~np.isfinite(a))[0])
+                raise ParameterError(f"{name}: not a finite number at row {row}")
+        raw = self._core.evaluate(*flat, limits=limits != "off", alpha_star=alpha_star)
+        clamped = raw["clamped"]
+        if limits != "off" and clamped.any():
+            report = _limit_report(clamped, self.tir.source)
+            if limits == "error":
+                raise ParameterError(report)
+            warnings.warn(report, LimitWarning, stacklevel=2)
+        df = pd.DataFrame(raw["table"], columns=OUTPUTS)
+        for name, a in zip(("kappa", "alpha", "gamma", "vx"), flat[1:5]):
+            df.insert(len(df.columns), f"{name}_in", a)
+        return df
+
+    def curves(self, loads=None, cambers=(0.0,), alpha=None, kappa=None, vx=None) -> pd.DataFrame:
+        """Pure-slip characteristics in long form: Fy, Mz against alpha and Fx
+        against kappa, at each load and camber."""
+        f0 = self.tir["FNOMIN"]
+        loads = np.asarray([0.5 * f0, f0, 1.5 * f0] if loads is None else loads, dtype=float)
+        alpha = np.radians(np.linspace(-15, 15, 121)) if alpha is None else np.asarray(alpha)
+        kappa = np.linspace(-0.3, 0.3, 121) if kappa is None else np.asarray(kappa)
+        frames = []
+        for fz in loads:
+            for g in cambers:
+                lat = self.evaluate(fz=fz, alpha=alpha, gamma=g, vx=vx, limits="off")
+                lon = self.evaluate(fz=fz, kappa=kappa, gamma=g, vx=vx, limits="off")
+                frames.append(pd.DataFrame({"sweep": "alpha", "Fz": fz, "gamma": g, "slip": alpha,
+                                            "Fx": lat["Fx"], "Fy": lat["Fy"], "Mz": lat["Mz"]}))
+                frames.append(pd.DataFrame({"sweep": "kappa", "Fz": fz, "gamma": g, "slip": kappa,
+                                            "Fx": lon["Fx"], "Fy": lon["Fy"], "Mz": lon["Mz"]}))
+        return pd.concat(frames, ignore_index=True)
+
+    def __repr__(self) -> str:
+        return f"MagicFormula(MF {self.version / 10:.1f}, {self.tir.source})"
+
+
+def _limit_report(clamped: np.ndarray, source: str) -> str:
+    parts = []
+    for bit, name in enumerate(_core.MF_LIMIT_NAMES):
+        rows = np.flatnonzero(clamped & (1 << bit))
+        if rows.size:
+            parts.append(f"{name} outside the range of the file at {rows.size} point(s), first at row {rows[0]}")
+    return f"{source}: " + "; ".join(parts) + " (clamped, as MF-Tyre's limit checks)"

@@ -1,0 +1,91 @@
+"""Reading, validating and writing .tir property files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tirelab.errors import ParameterError
+from tirelab.magic_formula import LimitWarning, MagicFormula
+from tirelab.tir import TirFile
+
+TIR = Path(__file__).parents[2] / "shared" / "reference" / "tir"
+
+
+@pytest.mark.parametrize("name", ["MagicFormula61_Parameters", "MagicFormula62_Parameters", "FSAE_Defaults",
+                                  "PacejkaBook_Defaults"])
+def test_sample_files_read_and_round_trip(name, tmp_path):
+    mf = MagicFormula.load(TIR / f"{name}.tir")
+    again = MagicFormula(TirFile.read(mf.write(tmp_path / "copy.tir")))
+    assert again.tir.flat() == mf.tir.flat()
+    a = mf.evaluate(fz=3000, kappa=0.05, alpha=0.05, gamma=0.02, limits="off")
+    b = again.evaluate(fz=3000, kappa=0.05, alpha=0.05, gamma=0.02, limits="off")
+    assert a.equals(b)
+
+
+def test_unstable_model_names_every_bad_key():
+    with pytest.raises(ParameterError) as e:
+        MagicFormula.load(TIR / "Model_Unstable.tir")
+    msg = str(e.value)
+    for key in ("[DIMENSION] WIDTH", "[VERTICAL] VERTICAL_STIFFNESS", "[LONGITUDINAL_COEFFICIENTS] PCX1",
+                "[STRUCTURAL] LONGITUDINAL_STIFFNESS"):
+        assert key in msg
+
+
+def test_mf52_is_refused_by_name():
+    with pytest.raises(ParameterError, match=r"\[MODEL\] FITTYP: MF 5.2 is not supported"):
+        MagicFormula.load(TIR / "MagicFormula52_Parameters.tir")
+
+
+def sample_text() -> str:
+    return (TIR / "MagicFormula61_Parameters.tir").read_text()
+
+
+def test_unknown_key_and_bad_value_are_named():
+    text = sample_text().replace("PCX1 ", "PCXX1", 1)
+    with pytest.raises(ParameterError, match=r"\[LONGITUDINAL_COEFFICIENTS\] PCXX1: unknown key"):
+        TirFile.parse(text, "bad.tir")
+    text = sample_text().replace("=    1.5482", "=    abc", 1)
+    with pytest.raises(ParameterError, match=r"bad.tir, line \d+, \[\w+\] \w+: 'abc' is not a number"):
+        TirFile.parse(text, "bad.tir")
+
+
+def test_units_section_is_honoured():
+    si = TirFile.parse(sample_text(), "si.tir")
+    text = sample_text().replace("LENGTH                   =    'meter'", "LENGTH = 'mm'")
+    r0 = si["UNLOADED_RADIUS"]
+    text = text.replace(f"UNLOADED_RADIUS          =    {r0:g}", f"UNLOADED_RADIUS = {r0 * 1000:g}")
+    text = text.replace("FORCE                    =    'newton'", "FORCE = 'kN'")
+    for key in ("FNOMIN", "FZMIN", "FZMAX"):
+        text = _scale_line(text, key, 1e-3)
+    for key in ("VERTICAL_STIFFNESS", "LONGITUDINAL_STIFFNESS", "LATERAL_STIFFNESS", "BOTTOM_STIFF"):
+        text = _scale_line(text, key, 1e-6)  # 1 kN/mm = 1e6 N/m
+    mm = TirFile.parse(text, "mm.tir")
+    assert mm["UNLOADED_RADIUS"] == pytest.approx(r0)
+    assert mm["FNOMIN"] == pytest.approx(si["FNOMIN"])
+    assert mm["VERTICAL_STIFFNESS"] == pytest.approx(si["VERTICAL_STIFFNESS"])
+
+
+def _scale_line(text: str, key: str, factor: float) -> str:
+    out = []
+    for line in text.splitlines():
+        if line.split("=")[0].strip() == key:
+            value = float(line.split("=")[1].split("$")[0])
+            line = f"{key} = {value * factor!r}"
+        out.append(line)
+    return "\n".join(out)
+
+
+def test_limits_warn_clamp_or_raise():
+    mf = MagicFormula.load(TIR / "MagicFormula61_Parameters.tir")
+    with pytest.warns(LimitWarning, match="alpha outside the range of the file at 1 point"):
+        clamped = mf.evaluate(fz=4000, alpha=[0.1, 2.0])
+    assert clamped.Fy[1] == pytest.approx(mf.evaluate(fz=4000, alpha=mf["ALPMAX"]).Fy[0])
+    with pytest.raises(ParameterError, match="alpha outside the range .* first at row 1"):
+        mf.evaluate(fz=4000, alpha=[0.1, 2.0], limits="error")
+    with pytest.raises(ParameterError, match="limits"):
+        mf.evaluate(fz=4000, limits="maybe")
+    with pytest.raises(ParameterError, match="kappa: not a finite number at row 2"):
+        mf.evaluate(fz=4000, kappa=[0, 0, np.nan])
