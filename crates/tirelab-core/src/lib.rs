@@ -3,6 +3,7 @@
 //! SI units throughout (m, s, N, Pa, K, rad). Bad parameters are rejected
 //! when a model is built, with an error naming the offending key.
 
+pub mod brush;
 pub mod config;
 pub mod convection;
 pub mod exposure;

@@ -1,0 +1,438 @@
+//! Transient brush model with viscoelastic bristles, a sliding-speed friction
+//! law and road macrotexture (Sharma, Bouteldja and Cerezo 2019; the brush
+//! model of Pacejka 2012 ch. 3).
+//!
+//! The tread in the patch is `rows` lines of bristles across the width, each
+//! bristle a material point that enters at the leading edge x = a, travels
+//! back with the rolling speed and leaves at x = -a: their deflections are
+//! carried exactly, with no numerical diffusion. Each bristle is a standard
+//! linear solid in x and y (spring k1 in parallel with a Maxwell arm k2 +
+//! dashpot eta). While its tip sticks, the deflection follows the slip of the
+//! base, dd/dt = -V_s (plus the camber spin term); when the force exceeds the
+//! friction ellipse (mu_x q, mu_y q) it slides (return mapping along the trial
+//! force), and the sliding distance per step gives the sliding speed of the
+//! friction law mu(v) = mu_c + (mu_s - mu_c) / (1 + |v / v_str|^2.5).
+//!
+//! Normal load: q(x) proportional to 1 - |x/a|^n (n = 2: parabolic) on a smooth
+//! road; over a texture profile each bristle's vertical deflection is
+//! D (1 - |x/a|^n) + z_road - h with h set so that the loads add up to Fz, and
+//! a bristle with deflection <= 0 carries nothing (out of contact). The
+//! vertical stiffness is the standard-linear-solid storage stiffness at the
+//! texture's excitation frequency 2 pi V / wavelength.
+
+use std::collections::VecDeque;
+
+use serde::Deserialize;
+
+use crate::ConfigError;
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct ViscoElastic {
+    /// Equilibrium (long-time) stiffness per unit patch area, N/m^3.
+    pub k1: f64,
+    /// Stiffness of the Maxwell arm, N/m^3 (0: elastic bristles).
+    pub k2: f64,
+    /// Dashpot of the Maxwell arm, N s/m^3.
+    pub eta: f64,
+}
+
+impl ViscoElastic {
+    /// Storage stiffness at angular frequency w.
+    pub fn storage(&self, w: f64) -> f64 {
+        if self.k2 == 0.0 || self.eta == 0.0 {
+            return self.k1;
+        }
+        let wt = w * self.eta / self.k2;
+        self.k1 + self.k2 * wt * wt / (1.0 + wt * wt)
+    }
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub struct FrictionLaw {
+    pub mu_static: f64,
+    pub mu_coulomb: f64,
+    /// Stribeck speed, m/s.
+    pub v_stribeck: f64,
+}
+
+impl FrictionLaw {
+    /// mu(v) = mu_c + (mu_s - mu_c) / (1 + |v / v_str|^2.5).
+    #[inline]
+    pub fn mu(&self, v: f64) -> f64 {
+        let r = (v / self.v_stribeck).abs();
+        self.mu_coulomb + (self.mu_static - self.mu_coulomb) / (1.0 + r * r * r.sqrt())
+    }
+}
+
+/// A road macrotexture: heights along the travelled distance, one line per row.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Texture {
+    /// Sample spacing, m.
+    pub spacing: f64,
+    /// Heights about the mean, m; `rows` lines (or one, shared).
+    pub heights: Vec<Vec<f64>>,
+    /// Dominant wavelength, m (sets the excitation frequency of the bristles).
+    pub wavelength: f64,
+}
+
+impl Texture {
+    fn height(&self, row: usize, s: f64) -> f64 {
+        let line = &self.heights[row % self.heights.len()];
+        let n = line.len();
+        let u = (s / self.spacing).rem_euclid(n as f64);
+        let i = u.floor() as usize % n;
+        let f = u - u.floor();
+        line[i] * (1.0 - f) + line[(i + 1) % n] * f
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct BrushParams {
+    /// Bristles along the patch length, per row.
+    pub bristles: usize,
+    /// Rows of bristles across the width.
+    #[serde(default = "one")]
+    pub rows: usize,
+    pub longitudinal: ViscoElastic,
+    pub lateral: ViscoElastic,
+    pub friction_x: FrictionLaw,
+    pub friction_y: FrictionLaw,
+    /// Exponent n of the pressure shape 1 - |x/a|^n (2: parabolic).
+    #[serde(default = "two")]
+    pub pressure_exponent: f64,
+    /// (1 - epsilon) of the camber spin slip, sin(gamma)/R (Pacejka 3.2.4).
+    #[serde(default)]
+    pub camber_spin_factor: f64,
+    /// Vertical bristle stiffness per unit area (used with a texture), N/m^3.
+    #[serde(default)]
+    pub vertical: Option<ViscoElastic>,
+    #[serde(default)]
+    pub texture: Option<Texture>,
+}
+
+fn one() -> usize {
+    1
+}
+fn two() -> f64 {
+    2.0
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BrushInput {
+    pub fz: f64,
+    /// Forward speed of the wheel centre, m/s.
+    pub vx: f64,
+    pub kappa: f64,
+    /// Slip angle, rad (ISO: tan(alpha) = Vsy / Vx).
+    pub alpha: f64,
+    pub gamma: f64,
+    /// Patch half length and half width, m.
+    pub a: f64,
+    pub b: f64,
+    /// Rolling radius, m (for the camber spin).
+    pub radius: f64,
+    /// Multiplies both friction coefficients (grip from the tread temperature).
+    pub grip: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BrushOutput {
+    pub fx: f64,
+    pub fy: f64,
+    pub mz: f64,
+    /// Power dissipated by sliding at the bristle tips, W.
+    pub friction_power: f64,
+    /// Power dissipated in the bristle dashpots (tread hysteresis), W.
+    pub hysteresis_power: f64,
+    /// Real contact area (bristles carrying load), m^2.
+    pub contact_area: f64,
+    /// Share of Fz carried by sliding bristles.
+    pub sliding_share: f64,
+}
+
+impl BrushOutput {
+    pub const NAMES: [&'static str; 7] =
+        ["Fx", "Fy", "Mz", "friction_power", "hysteresis_power", "contact_area", "sliding_share"];
+
+    pub fn as_array(&self) -> [f64; 7] {
+        [self.fx, self.fy, self.mz, self.friction_power, self.hysteresis_power, self.contact_area, self.sliding_share]
+    }
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Bristle {
+    /// Position in the patch, m from the centre (forward positive).
+    x: f64,
+    /// Tip deflection relative to the base, and the dashpot displacements.
+    dx: f64,
+    dy: f64,
+    px: f64,
+    py: f64,
+    /// Sliding speed in the last substep (for the friction law).
+    vx: f64,
+    vy: f64,
+}
+
+pub struct BrushModel {
+    p: BrushParams,
+    rows: Vec<VecDeque<Bristle>>,
+    /// Distance travelled by the wheel centre (road coordinate of the patch centre).
+    travelled: f64,
+    loads: Vec<f64>,
+}
+
+impl BrushModel {
+    pub fn new(p: BrushParams) -> Result<Self, ConfigError> {
+        if p.bristles < 4 || p.bristles > 10_000 {
+            return Err(ConfigError::new("brush.bristles", "4 to 10000 bristles along the patch"));
+        }
+        if p.rows == 0 || p.rows > 64 {
+            return Err(ConfigError::new("brush.rows", "1 to 64 rows"));
+        }
+        for (key, v) in [("longitudinal", &p.longitudinal), ("lateral", &p.lateral)] {
+            if !(v.k1 > 0.0 && v.k2 >= 0.0 && v.eta >= 0.0) {
+                return Err(ConfigError::new(&format!("brush.{key}"), "k1 > 0, k2 >= 0 and eta >= 0"));
+            }
+        }
+        for (key, f) in [("friction_x", p.friction_x), ("friction_y", p.friction_y)] {
+            if !(f.mu_static > 0.0 && f.mu_coulomb > 0.0 && f.v_stribeck > 0.0) {
+                return Err(ConfigError::new(&format!("brush.{key}"), "mu_static, mu_coulomb and v_stribeck must be > 0"));
+            }
+        }
+        if !(p.pressure_exponent >= 1.0) {
+            return Err(ConfigError::new("brush.pressure_exponent", "must be >= 1"));
+        }
+        if let Some(t) = &p.texture {
+            if p.vertical.is_none() {
+                return Err(ConfigError::new("brush.vertical", "a texture needs the vertical bristle stiffness"));
+            }
+            if !(t.spacing > 0.0 && t.wavelength > 0.0) || t.heights.is_empty() || t.heights.iter().any(|l| l.len() < 2) {
+                return Err(ConfigError::new("brush.texture", "needs spacing > 0, wavelength > 0 and profiles of 2+ samples"));
+            }
+        }
+        let rows = (0..p.rows).map(|_| VecDeque::with_capacity(p.bristles + 2)).collect();
+        Ok(Self { loads: Vec::with_capacity(p.bristles + 2), rows, travelled: 0.0, p })
+    }
+
+    pub fn params(&self) -> &BrushParams {
+        &self.p
+    }
+
+    /// Releases every bristle (the tire leaves the road).
+    pub fn reset(&mut self) {
+        self.rows.iter_mut().for_each(|r| r.clear());
+    }
+
+    /// Advances the patch by dt (in substeps of at most one bristle spacing of
+    /// rolling) and returns the mean forces and powers over the step.
+    pub fn step(&mut self, u: &BrushInput, dt: f64) -> BrushOutput {
+        if u.fz <= 0.0 || u.a <= 0.0 || u.b <= 0.0 {
+            self.reset();
+            self.travelled += u.vx * dt;
+            return BrushOutput::default();
+        }
+        let spacing = 2.0 * u.a / self.p.bristles as f64;
+        let v_roll = u.vx * (1.0 + u.kappa);
+        let n_sub = ((v_roll.abs() * dt / spacing).ceil() as usize).max(1);
+        let h = dt / n_sub as f64;
+        let mut acc = BrushOutput::default();
+        for _ in 0..n_sub {
+            let o = self.substep(u, h, spacing, v_roll);
+            acc.fx += o.fx;
+            acc.fy += o.fy;
+            acc.mz += o.mz;
+            acc.friction_power += o.friction_power;
+            acc.hysteresis_power += o.hysteresis_power;
+            acc.contact_area += o.contact_area;
+            acc.sliding_share += o.sliding_share;
+        }
+        let w = 1.0 / n_sub as f64;
+        BrushOutput {
+            fx: acc.fx * w,
+            fy: acc.fy * w,
+            mz: acc.mz * w,
+            friction_power: acc.friction_power * w,
+            hysteresis_power: acc.hysteresis_power * w,
+            contact_area: acc.contact_area * w,
+            sliding_share: acc.sliding_share * w,
+        }
+    }
+
+    fn substep(&mut self, u: &BrushInput, h: f64, spacing: f64, v_roll: f64) -> BrushOutput {
+        let p = &self.p;
+        let a = u.a;
+        let row_width = 2.0 * u.b / p.rows as f64;
+        let cell = spacing * row_width;
+        let vsx = -u.kappa * u.vx.abs();
+        let vsy = u.alpha.tan() * u.vx.abs();
+        let spin = if u.radius > 0.0 { p.camber_spin_factor * u.gamma.sin() / u.radius } else { 0.0 };
+        let (fx_law, fy_law) = (p.friction_x, p.friction_y);
+        let grip = u.grip;
+        let (kx1, kx2, ex) = (p.longitudinal.k1 * cell, p.longitudinal.k2 * cell, p.longitudinal.eta * cell);
+        let (ky1, ky2, ey) = (p.lateral.k1 * cell, p.lateral.k2 * cell, p.lateral.eta * cell);
+        // Relaxation of the Maxwell arms over the substep (exact for a held deflection).
+        let wx = if kx2 > 0.0 && ex > 0.0 { (-h * kx2 / ex).exp() } else { 0.0 };
+        let wy = if ky2 > 0.0 && ey > 0.0 { (-h * ky2 / ey).exp() } else { 0.0 };
+        let nexp = p.pressure_exponent;
+        let shape = |x: f64| (1.0 - (x / a).abs().powf(nexp)).max(0.0);
+        let travelled = self.travelled + u.vx * h;
+        self.travelled = travelled;
+
+        let mut out = BrushOutput::default();
+        let (mut load_total, mut load_sliding) = (0.0, 0.0);
+        for (j, row) in self.rows.iter_mut().enumerate() {
+            // Roll: every bristle moves back; those past the trailing edge leave,
+            // new undeformed ones enter at the leading edge.
+            for b in row.iter_mut() {
+                b.x -= v_roll * h;
+            }
+            while row.back().is_some_and(|b| b.x < -a) {
+                row.pop_back();
+            }
+            while row.front().is_some_and(|b| b.x > a) {
+                row.pop_front();
+            }
+            // A bristle entering at x < a has stuck since it crossed the edge.
+            let since_edge = |x: f64| if v_roll.abs() > 0.0 { (a - x) / v_roll.abs() } else { 0.0 };
+            loop {
+                let next = row.front().map_or(a - 0.5 * spacing, |b| b.x + spacing);
+                if next > a {
+                    break;
+                }
+                let t = since_edge(next);
+                row.push_front(Bristle { x: next, dx: -vsx * t, dy: -(vsy + spin * v_roll * 0.5 * (a + next)) * t, ..Default::default() });
+            }
+            let y = -u.b + (j as f64 + 0.5) * row_width;
+
+            // Normal loads: the pressure shape, or contact with the texture.
+            self.loads.clear();
+            match (&p.texture, &p.vertical) {
+                (Some(t), Some(vert)) => {
+                    let kz = vert.storage(2.0 * std::f64::consts::PI * u.vx.abs() / t.wavelength) * cell;
+                    let sum_shape: f64 = row.iter().map(|b| shape(b.x)).sum();
+                    let depth = (u.fz / p.rows as f64) / (kz * sum_shape.max(1e-12));
+                    let z: Vec<f64> = row.iter().map(|b| depth * shape(b.x) + t.height(j, travelled + b.x)).collect();
+                    // Piecewise-linear in the approach h: Newton from h = 0 converges in a few steps.
+                    let target = u.fz / p.rows as f64;
+                    let mut lift = 0.0;
+                    for _ in 0..50 {
+                        let (mut f, mut n) = (0.0, 0usize);
+                        for &zi in &z {
+                            if zi > lift {
+                                f += kz * (zi - lift);
+                                n += 1;
+                            }
+                        }
+                        if n == 0 {
+                            lift -= depth.max(1e-6);
+                            continue;
+                        }
+                        let step = (f - target) / (kz * n as f64);
+                        lift += step;
+                        if step.abs() < 1e-12 * depth.max(1e-9) {
+                            break;
+                        }
+                    }
+                    self.loads.extend(z.iter().map(|&zi| (kz * (zi - lift)).max(0.0)));
+                }
+                _ => {
+                    let sum_shape: f64 = row.iter().map(|b| shape(b.x)).sum();
+                    let scale = if sum_shape > 0.0 { u.fz / p.rows as f64 / sum_shape } else { 0.0 };
+                    self.loads.extend(row.iter().map(|b| scale * shape(b.x)));
+                }
+            }
+
+            for (b, &q) in row.iter_mut().zip(&self.loads) {
+                if q <= 0.0 {
+                    // Out of contact: the tread springs back.
+                    *b = Bristle { x: b.x, ..Default::default() };
+                    continue;
+                }
+                out.contact_area += cell;
+                load_total += q;
+                // Stick trial: the tip stays on the road while the base slips.
+                let tx = b.dx - vsx * h;
+                let ty = b.dy - (vsy + spin * v_roll * b.x) * h;
+                let (px, py) = (tx + (b.px - tx) * wx, ty + (b.py - ty) * wy);
+                let fxt = kx1 * tx + kx2 * (tx - px);
+                let fyt = ky1 * ty + ky2 * (ty - py);
+                let mux = grip * fx_law.mu(b.vx);
+                let muy = grip * fy_law.mu(b.vy);
+                let ratio = ((fxt / (mux * q)).powi(2) + (fyt / (muy * q)).powi(2)).sqrt();
+                let (dx, dy, fx, fy);
+                if ratio <= 1.0 {
+                    (dx, dy, fx, fy) = (tx, ty, fxt, fyt);
+                    b.vx = 0.0;
+                    b.vy = 0.0;
+                } else {
+                    // Slide: the force returns to the friction ellipse along the trial
+                    // force; the deflection that carries it, given the dashpots.
+                    fx = fxt / ratio;
+                    fy = fyt / ratio;
+                    dx = (fx + kx2 * px) / (kx1 + kx2);
+                    dy = (fy + ky2 * py) / (ky1 + ky2);
+                    b.vx = (tx - dx) / h;
+                    b.vy = (ty - dy) / h;
+                    out.friction_power += (fx * b.vx + fy * b.vy).abs();
+                    load_sliding += q;
+                }
+                // Dashpot power: eta (d p / dt)^2, from the arm's displacement change.
+                let (dpx, dpy) = (dx + (b.px - dx) * wx - b.px, dy + (b.py - dy) * wy - b.py);
+                out.hysteresis_power += ex * (dpx / h).powi(2) + ey * (dpy / h).powi(2);
+                b.dx = dx;
+                b.dy = dy;
+                b.px += dpx;
+                b.py += dpy;
+                out.fx += fx;
+                out.fy += fy;
+                out.mz += b.x * fy - y * fx;
+            }
+        }
+        out.sliding_share = if load_total > 0.0 { load_sliding / load_total } else { 0.0 };
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn elastic(bristles: usize, mu: f64) -> BrushModel {
+        let ve = ViscoElastic { k1: 2.0e7, k2: 0.0, eta: 0.0 };
+        let law = FrictionLaw { mu_static: mu, mu_coulomb: mu, v_stribeck: 1.0 };
+        BrushModel::new(BrushParams {
+            bristles, rows: 1, longitudinal: ve.clone(), lateral: ve, friction_x: law, friction_y: law,
+            pressure_exponent: 2.0, camber_spin_factor: 0.0, vertical: None, texture: None,
+        })
+        .unwrap()
+    }
+
+    /// Pacejka (2012) eq. 3.25-3.27: parabolic pressure, elastic bristles.
+    fn analytic(c_p: f64, a: f64, mu: f64, fz: f64, sigma: f64) -> (f64, f64) {
+        let theta = 2.0 * c_p * a * a / (3.0 * mu * fz);
+        let s = theta * sigma;
+        if s.abs() >= 1.0 {
+            return (-mu * fz * sigma.signum(), 0.0);
+        }
+        let fy = -3.0 * mu * fz * s * (1.0 - s.abs() + s * s / 3.0);
+        let mz = mu * fz * a * s * (1.0 - 3.0 * s.abs() + 3.0 * s * s - s.abs().powi(3));
+        (fy, mz)
+    }
+
+    #[test]
+    fn steady_side_slip_matches_the_analytic_brush() {
+        let (a, b, mu, fz) = (0.05, 0.04, 1.2, 2000.0);
+        let c_p = 2.0e7 * 2.0 * b;
+        for alpha in [0.002f64, 0.01, 0.03, 0.2] {
+            let mut m = elastic(400, mu);
+            let u = BrushInput { fz, vx: 20.0, alpha, a, b, radius: 0.3, grip: 1.0, ..Default::default() };
+            let mut o = BrushOutput::default();
+            for _ in 0..20 {
+                o = m.step(&u, 0.002);
+            }
+            let (fy, mz) = analytic(c_p, a, mu, fz, alpha.tan());
+            assert!((o.fy - fy).abs() < 5e-3 * mu * fz, "alpha {alpha}: {} vs {fy}", o.fy);
+            assert!((o.mz - mz).abs() < 5e-3 * mu * fz * a, "alpha {alpha}: {} vs {mz}", o.mz);
+        }
+    }
+}
