@@ -9,7 +9,8 @@ longitudinal load transfer m a_x h / wheelbase, no lateral load transfer (a
 single-track vehicle); each tire carries lateral force in proportion to its
 load, Fy = Fz a_y / g; the rear tire drives against drag and rolling
 resistance, braking is split front/rear; slips come from a linear tire with
-camber thrust, Fy = Fz (k_alpha alpha - k_gamma gamma), Fx = Fz k_kappa kappa.
+camber thrust, Fy = -Fz (k_alpha alpha + k_gamma gamma), Fx = Fz k_kappa kappa (the
+signs of MF-Tyre: positive slip angle and positive camber push to -y).
 Signs are ISO 8855 / TYDEX (docs/conventions.md): y to the left, a left turn
 has a_y > 0 and camber < 0 (wheel top leaning left).
 """
@@ -117,13 +118,13 @@ def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x,
         load = np.maximum(fz[wheel], 0.0)
         fy = load * a_y / G
         with np.errstate(divide="ignore", invalid="ignore"):
-            alpha = np.where(load > 0, (fy / np.where(load > 0, load, 1.0) + lin.k_gamma * camber) / lin.k_alpha, 0.0)
+            alpha = np.where(load > 0, -(fy / np.where(load > 0, load, 1.0) + lin.k_gamma * camber) / lin.k_alpha, 0.0)
             kappa = np.where(load > 0, fx[wheel] / np.where(load > 0, load, 1.0) / lin.k_kappa, 0.0)
         # Rolling radius of the contact point on the toroidal crown at this lean.
         r_roll = g.unloaded_radius - g.crown_radius * (1 - np.cos(camber))
         df = pd.DataFrame({
             "t": t, "Fz": fz[wheel], "Fx": np.where(load > 0, fx[wheel], 0.0), "Fy": fy,
-            "vx": v, "vy": -v * np.tan(alpha), "slip_ratio": kappa, "slip_angle": alpha,
+            "vx": v, "vy": v * np.tan(alpha), "slip_ratio": kappa, "slip_angle": alpha,
             "omega": v * (1 + kappa) / r_roll, "camber": camber,
             "T_air": np.full_like(t, cond.t_air), "T_track": np.full_like(t, cond.t_track),
         })

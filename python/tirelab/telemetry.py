@@ -31,6 +31,9 @@ CHANNELS: dict[str, tuple[str, float, float]] = {
     "T_track": ("K", 233.15, 363.15),
 }
 INPUTS = tuple(c for c in CHANNELS if c != "t")
+#: Channels a kinematics file may leave out: the mechanics compute forces, and
+#: vy and omega follow from the slips (filled in by `simulate_tire`).
+KINEMATICS_OPTIONAL = ("Fx", "Fy", "vy", "omega")
 #: Units written to files: SI, except the temperatures race engineers read in degC.
 WRITE_UNITS = {c: ("degC" if c.startswith("T_") else u) for c, (u, _, _) in CHANNELS.items()}
 WRITE_UNITS.update(slip_ratio="-", slip_angle="deg", camber="deg")
@@ -44,13 +47,15 @@ class Telemetry:
     omega camber T_air T_track`).
     """
 
-    def __init__(self, data: pd.DataFrame, source: str = "<dataframe>"):
+    def __init__(self, data: pd.DataFrame, source: str = "<dataframe>", filled: tuple[str, ...] = ()):
         self.data = data
         self.source = source
+        #: Optional channels that were absent and hold zeros.
+        self.filled = filled
 
     # -- reading -----------------------------------------------------------
     @classmethod
-    def read(cls, path: str | Path) -> "Telemetry":
+    def read(cls, path: str | Path, kinematics: bool = False) -> "Telemetry":
         path = Path(path)
         if not path.exists():
             raise TelemetryError(f"{path}: no such file")
@@ -58,7 +63,7 @@ class Telemetry:
         try:
             if suffix == ".csv":
                 df = pd.read_csv(path)
-                return cls.from_dataframe(df, source=str(path), first_line=2)
+                return cls.from_dataframe(df, source=str(path), first_line=2, kinematics=kinematics)
             if suffix in (".parquet", ".pq"):
                 import pyarrow.parquet as pq
 
@@ -69,7 +74,7 @@ class Telemetry:
                     units = json.loads(meta[b"tirelab.units"])
                 else:
                     units = {f.name: f.metadata[b"unit"].decode() for f in table.schema if f.metadata and b"unit" in f.metadata}
-                return cls.from_dataframe(table.to_pandas(), units=units or None, source=str(path))
+                return cls.from_dataframe(table.to_pandas(), units=units or None, source=str(path), kinematics=kinematics)
         except TelemetryError:
             raise
         except Exception as e:  # a file the readers cannot parse at all
@@ -78,10 +83,11 @@ class Telemetry:
 
     @classmethod
     def from_dataframe(cls, df: pd.DataFrame, units: dict[str, str] | None = None, source: str = "<dataframe>",
-                       first_line: int | None = None) -> "Telemetry":
+                       first_line: int | None = None, kinematics: bool = False) -> "Telemetry":
         """Columns named `name[unit]`, or plain names with `units` {name: unit}.
         Extra columns are ignored. `first_line` is the file line of row 0,
-        for messages."""
+        for messages. `kinematics=True` accepts files without the channels
+        the mechanics compute (KINEMATICS_OPTIONAL)."""
 
         def where(row: int) -> str:
             return f"row {row}" + (f" (line {row + first_line})" if first_line is not None else "")
@@ -95,7 +101,8 @@ class Telemetry:
                 if name in found:
                     raise TelemetryError(f"{source}: channel '{name}' appears twice")
                 found[name] = (col, unit)
-        missing = [c for c in CHANNELS if c not in found]
+        optional = KINEMATICS_OPTIONAL if kinematics else ()
+        missing = [c for c in CHANNELS if c not in found and c not in optional]
         if missing:
             raise TelemetryError(f"{source}: missing channel(s) {', '.join(missing)} (need {' '.join(CHANNELS)})")
         if len(df) < 2:
@@ -125,7 +132,10 @@ class Telemetry:
         if bad.size:
             r = int(bad[0]) + 1
             raise TelemetryError(f"{source}: channel 't', {where(r)}: time does not increase ({si['t'][r - 1]:g} then {si['t'][r]:g} s)")
-        return cls(pd.DataFrame(si, columns=list(CHANNELS)), source=source)
+        filled = tuple(c for c in CHANNELS if c not in si)
+        for c in filled:
+            si[c] = np.zeros(len(df))
+        return cls(pd.DataFrame(si, columns=list(CHANNELS)), source=source, filled=filled)
 
     # -- use -----------------------------------------------------------------
     @property

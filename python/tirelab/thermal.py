@@ -197,10 +197,18 @@ def simulate_thermal(tire: Tire | str, telemetry: Telemetry | str, *, ribs: int 
         stepper = _core.ThermalStepper(json.dumps(cfg), float(t[0]))
     except ValueError as e:
         raise ParameterError(f"{tire.where}: {e}") from None
+    run_stepper(stepper, telemetry, dt, output_interval, progress, f"{tire.name} {mode}")
+    return _build_result(tire, telemetry, stepper, sectors, dt, mode, inner_air == "fixed")
+
+
+def run_stepper(stepper, telemetry: Telemetry, dt: float, output_interval: float, progress: bool, label: str):
+    """Advances a core stepper over the whole telemetry, in calls of about
+    10 s simulated (for the progress bar); a step error names the row."""
+    t = np.ascontiguousarray(telemetry.t)
     n_steps = int(math.floor(telemetry.duration / dt + 1e-9))
     every = max(1, int(round(output_interval / dt)))
     cols = telemetry.columns_si()
-    chunk = max(every, int(round(10.0 / dt)) // every * every)  # about 10 s per call, for the progress bar
+    chunk = max(every, int(round(10.0 / dt)) // every * every)
     done = 0
 
     def advance(update=lambda n: None):
@@ -220,11 +228,10 @@ def simulate_thermal(tire: Tire | str, telemetry: Telemetry | str, *, ribs: int 
         from rich.progress import Progress
 
         with Progress(transient=True) as bar:
-            task = bar.add_task(f"{tire.name} {mode}", total=n_steps)
+            task = bar.add_task(label, total=n_steps)
             advance(lambda n: bar.advance(task, n))
     else:
         advance()
-    return _build_result(tire, telemetry, stepper, sectors, dt, mode, inner_air == "fixed")
 
 
 def _build_result(tire, telemetry, stepper, sectors, dt, mode, fixed_air) -> ThermalResult:

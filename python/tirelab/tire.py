@@ -231,6 +231,96 @@ class HeatExchange(_Spec):
     inside_convection: InsideConvection
 
 
+AreaStiffness = Annotated[float, _si("N/m^3"), Field(ge=0)]
+AreaDamping = Annotated[float, _si("N*s/m^3"), Field(ge=0)]
+
+
+class GripSpec(_Spec):
+    """Compound grip factor on the friction coefficients: against the
+    temperature of `layer` under the patch, or a WLF-shifted master curve."""
+
+    source: Source
+    layer: Literal[LAYERS] = "tread_core"
+    law: Literal["table", "wlf"] = "table"
+    temperature_unit: str = "degC"
+    points: list[tuple[float, float]] | None = None
+    c1: float | None = None
+    c2: float | None = None
+    reference_temperature: Temperature | None = None
+    master_curve: list[tuple[float, float]] | None = None
+
+    @model_validator(mode="after")
+    def _complete(self):
+        need = ("points",) if self.law == "table" else ("c1", "c2", "reference_temperature", "master_curve")
+        missing = [k for k in need if getattr(self, k) is None]
+        if missing:
+            raise ValueError(f"law '{self.law}' needs {', '.join(missing)}")
+        return self
+
+    def to_core(self) -> dict:
+        if self.law == "table":
+            pts = np.asarray(self.points, dtype=float)
+            return {"law": "table", "temperature": to_si(pts[:, 0], self.temperature_unit, "K").tolist(),
+                    "factor": pts[:, 1].tolist()}
+        pts = np.asarray(self.master_curve, dtype=float)
+        return {"law": "wlf", "c1": self.c1, "c2": self.c2, "t_ref": self.reference_temperature,
+                "log_speed": pts[:, 0].tolist(), "factor": pts[:, 1].tolist()}
+
+
+class ViscoElasticSpec(_Spec):
+    """Standard linear solid per unit patch area: k1 in parallel with k2 + eta."""
+
+    k1: AreaStiffness
+    k2: AreaStiffness = 0.0
+    eta: AreaDamping = 0.0
+
+    def to_core(self) -> dict:
+        return {"k1": self.k1, "k2": self.k2, "eta": self.eta}
+
+
+class FrictionLawSpec(_Spec):
+    mu_static: Annotated[float, Field(gt=0)]
+    mu_coulomb: Annotated[float, Field(gt=0)]
+    v_stribeck: Speed
+
+
+class TextureSpec(_Spec):
+    """Road macrotexture: generated from a mean profile depth, or a measured profile file."""
+
+    source: Source
+    mean_profile_depth: Annotated[float, _si("m"), Field(gt=0)] | None = None
+    file: str | None = None
+    wavelength: Length = 0.01
+    seed: int = 1
+
+    @model_validator(mode="after")
+    def _one(self):
+        if (self.mean_profile_depth is None) == (self.file is None):
+            raise ValueError("give either mean_profile_depth or file")
+        return self
+
+
+class BrushSpec(_Spec):
+    source: Source
+    bristles: Annotated[int, Field(ge=4, le=10000)] = 100
+    rows: Annotated[int, Field(ge=1, le=64)] = 1
+    longitudinal: ViscoElasticSpec
+    lateral: ViscoElasticSpec
+    friction_x: FrictionLawSpec
+    friction_y: FrictionLawSpec
+    pressure_exponent: Annotated[float, Field(ge=1)] = 2.0
+    camber_spin_factor: Annotated[float, Field(ge=0, le=1)] = 0.0
+    vertical: ViscoElasticSpec | None = None
+    texture: TextureSpec | None = None
+
+
+class MechanicsSpec(_Spec):
+    source: Source
+    magic_formula: str
+    brush: BrushSpec | None = None
+    grip: GripSpec | None = None
+
+
 class TireSpec(_Spec):
     name: str
     description: str
@@ -243,6 +333,7 @@ class TireSpec(_Spec):
     window: Window
     contact_patch: ContactPatch
     heat_exchange: HeatExchange
+    mechanics: MechanicsSpec | None = None
 
     @model_validator(mode="after")
     def _layers(self):

@@ -223,39 +223,53 @@ impl BrushModel {
         self.rows.iter_mut().for_each(|r| r.clear());
     }
 
-    /// Advances the patch by dt (in substeps of at most one bristle spacing of
-    /// rolling) and returns the mean forces and powers over the step.
+    /// Advances the patch by dt and returns the mean forces and powers over
+    /// the step, for inputs held over the step. A bristle's state depends only
+    /// on the inputs since it entered the patch, so once the tread has rolled
+    /// one patch length every bristle is new and the patch is in its steady
+    /// state: a step longer than two passages is integrated as one transient
+    /// passage and one steady passage, weighted by their durations (exact for
+    /// held inputs; on a texture the skipped road is statistically the same).
     pub fn step(&mut self, u: &BrushInput, dt: f64) -> BrushOutput {
         if u.fz <= 0.0 || u.a <= 0.0 || u.b <= 0.0 {
             self.reset();
             self.travelled += u.vx * dt;
             return BrushOutput::default();
         }
-        let spacing = 2.0 * u.a / self.p.bristles as f64;
         let v_roll = u.vx * (1.0 + u.kappa);
-        let n_sub = ((v_roll.abs() * dt / spacing).ceil() as usize).max(1);
-        let h = dt / n_sub as f64;
-        let mut acc = BrushOutput::default();
+        let passage = 2.0 * u.a / v_roll.abs().max(1e-12);
+        if dt <= 2.0 * passage {
+            return self.integrate(u, dt, v_roll);
+        }
+        let first = self.integrate(u, passage, v_roll);
+        let steady = self.integrate(u, passage, v_roll);
+        self.travelled += u.vx * (dt - 2.0 * passage);
+        let w = passage / dt;
+        let mix = |a: f64, b: f64| w * a + (1.0 - w) * b;
+        BrushOutput {
+            fx: mix(first.fx, steady.fx),
+            fy: mix(first.fy, steady.fy),
+            mz: mix(first.mz, steady.mz),
+            friction_power: mix(first.friction_power, steady.friction_power),
+            hysteresis_power: mix(first.hysteresis_power, steady.hysteresis_power),
+            contact_area: mix(first.contact_area, steady.contact_area),
+            sliding_share: mix(first.sliding_share, steady.sliding_share),
+        }
+    }
+
+    /// Substeps of at most one bristle spacing of rolling over `duration`; the mean output.
+    fn integrate(&mut self, u: &BrushInput, duration: f64, v_roll: f64) -> BrushOutput {
+        let spacing = 2.0 * u.a / self.p.bristles as f64;
+        let n_sub = ((v_roll.abs() * duration / spacing).ceil() as usize).max(1);
+        let h = duration / n_sub as f64;
+        let mut acc = [0.0; 7];
         for _ in 0..n_sub {
-            let o = self.substep(u, h, spacing, v_roll);
-            acc.fx += o.fx;
-            acc.fy += o.fy;
-            acc.mz += o.mz;
-            acc.friction_power += o.friction_power;
-            acc.hysteresis_power += o.hysteresis_power;
-            acc.contact_area += o.contact_area;
-            acc.sliding_share += o.sliding_share;
+            let o = self.substep(u, h, spacing, v_roll).as_array();
+            acc.iter_mut().zip(o).for_each(|(s, v)| *s += v);
         }
         let w = 1.0 / n_sub as f64;
-        BrushOutput {
-            fx: acc.fx * w,
-            fy: acc.fy * w,
-            mz: acc.mz * w,
-            friction_power: acc.friction_power * w,
-            hysteresis_power: acc.hysteresis_power * w,
-            contact_area: acc.contact_area * w,
-            sliding_share: acc.sliding_share * w,
-        }
+        let [fx, fy, mz, friction_power, hysteresis_power, contact_area, sliding_share] = acc.map(|v| v * w);
+        BrushOutput { fx, fy, mz, friction_power, hysteresis_power, contact_area, sliding_share }
     }
 
     fn substep(&mut self, u: &BrushInput, h: f64, spacing: f64, v_roll: f64) -> BrushOutput {
@@ -274,7 +288,11 @@ impl BrushModel {
         let wx = if kx2 > 0.0 && ex > 0.0 { (-h * kx2 / ex).exp() } else { 0.0 };
         let wy = if ky2 > 0.0 && ey > 0.0 { (-h * ky2 / ey).exp() } else { 0.0 };
         let nexp = p.pressure_exponent;
-        let shape = |x: f64| (1.0 - (x / a).abs().powf(nexp)).max(0.0);
+        let parabolic = nexp == 2.0;
+        let shape = |x: f64| {
+            let r = x / a;
+            (1.0 - if parabolic { r * r } else { r.abs().powf(nexp) }).max(0.0)
+        };
         let travelled = self.travelled + u.vx * h;
         self.travelled = travelled;
 

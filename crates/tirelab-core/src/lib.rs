@@ -6,6 +6,7 @@
 pub mod brush;
 pub mod config;
 pub mod convection;
+pub mod coupled;
 pub mod exposure;
 pub mod material;
 pub mod mf;

@@ -49,7 +49,7 @@ impl Inputs<'_> {
     /// Mean of each channel over [a, b] (the piecewise-linear signal,
     /// held beyond the ends), so a step longer than the sampling interval
     /// sees every sample; `cursor` makes monotone queries cheap.
-    fn mean(&self, a: f64, b: f64, cursor: &mut usize) -> Sample {
+    pub(crate) fn mean(&self, a: f64, b: f64, cursor: &mut usize) -> Sample {
         let ts = self.t;
         let n = ts.len();
         let mut acc = [0.0; 11];
@@ -160,14 +160,12 @@ struct Sources {
     sel: f64,
 }
 
-/// Friction power into the tire (paper eq. 8): sliding power of the global
-/// forces, each direction in magnitude, times the share that enters the tire.
-fn friction_power(cfg: &ThermalConfig, u: &Sample) -> f64 {
-    cfg.friction.as_ref().map_or(0.0, |f| {
-        let slide_x = (u.slip_ratio * u.vx).abs();
-        let slide_y = (u.slip_angle.tan() * u.vx).abs();
-        f.share_to_tire * ((u.fx * slide_x).abs() + (u.fy * slide_y).abs())
-    })
+/// Sliding power of the global forces (paper eq. 8): each direction's force
+/// times its slip speed, in magnitude, W.
+pub fn sliding_power(u: &Sample) -> f64 {
+    let slide_x = (u.slip_ratio * u.vx).abs();
+    let slide_y = (u.slip_angle.tan() * u.vx).abs();
+    (u.fx * slide_x).abs() + (u.fy * slide_y).abs()
 }
 
 /// Strain energy loss (paper eq. 9): SAE J2452 rolling resistance times speed,
@@ -442,12 +440,56 @@ impl ThermalModel {
         sum / w
     }
 
+    /// Mean temperature of `layer` under the contact patch (ribs weighted by
+    /// their share of the last patch), or over the whole width in the air, K.
+    pub fn contact_temperature(&self, layer: usize) -> f64 {
+        let ncol = self.ny * self.ns;
+        let (mut sum, mut w, mut all, mut n) = (0.0, 0.0, 0.0, 0.0);
+        for k in (0..self.nz).filter(|&k| self.node_layer[k] == layer) {
+            for j in 0..self.ny {
+                let col: f64 = self.temp[k * ncol + j * self.ns..k * ncol + (j + 1) * self.ns].iter().sum::<f64>() / self.ns as f64;
+                sum += col * self.share_y[j] * self.dz[k];
+                w += self.share_y[j] * self.dz[k];
+                all += col * self.dz[k];
+                n += self.dz[k];
+            }
+        }
+        if w > 0.0 { sum / w } else { all / n }
+    }
+
+    /// Gauge pressure of the inner air, Pa.
+    pub fn inner_air_gauge_pressure(&self) -> f64 {
+        self.inner_air_pressure() - self.cfg.inner_air.ambient_pressure
+    }
+
+    /// Contact patch (length, width, area) at the present inflation pressure; None in the air.
+    pub fn contact_patch(&self, fz: f64, camber: f64) -> Result<Option<(f64, f64, f64)>, StepError> {
+        let patch = self.cfg.patch.evaluate(&self.cfg.geometry, fz, self.inner_air_gauge_pressure(), camber);
+        Ok(patch.map_err(|message| StepError { t: self.time, message })?.map(|p| (p.length, p.width, p.area)))
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.cfg.dt
+    }
+
+    pub fn unloaded_radius(&self) -> f64 {
+        self.cfg.geometry.unloaded_radius
+    }
+
     /// Advances the model by one step of dt under the inputs `u`.
     pub fn step(&mut self, u: &Sample) -> Result<(), StepError> {
+        self.step_with(u, None)
+    }
+
+    /// One step with the sliding power given by a mechanics model (W, before
+    /// the share that enters the tire) instead of eq. 8 of the global forces.
+    pub fn step_with(&mut self, u: &Sample, sliding: Option<f64>) -> Result<(), StepError> {
         let p_gauge = self.inner_air_pressure() - self.cfg.inner_air.ambient_pressure;
         let contact = self.place_patch(u, p_gauge)?;
+        // The share of the sliding power that enters the tire (the rest heats the road).
+        let friction = self.cfg.friction.as_ref().map_or(0.0, |f| f.share_to_tire * sliding.unwrap_or_else(|| sliding_power(u)));
         let sources = Sources {
-            friction: if contact.is_some() { friction_power(&self.cfg, u) } else { 0.0 },
+            friction: if contact.is_some() { friction } else { 0.0 },
             sel: if contact.is_some() { strain_energy_loss(&self.cfg, u, p_gauge) } else { 0.0 },
         };
         let h = self.exchange_coefficients(u);
@@ -750,7 +792,7 @@ impl ThermalModel {
         out.patch.reserve(rows * 4);
     }
 
-    fn record(&self, out: &mut Outputs) {
+    pub fn record(&self, out: &mut Outputs) {
         // One pass over the rows (node-major): per rib and layer, sums of T dz.
         let (ny, ns, ncol) = (self.ny, self.ns, self.ny * self.ns);
         let row = out.ribs.len();

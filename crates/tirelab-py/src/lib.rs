@@ -6,6 +6,8 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tirelab_core::solver::{Energy, Outputs, Sample};
+use tirelab_core::brush::{BrushInput, BrushModel, BrushOutput, BrushParams};
+use tirelab_core::coupled::{CoupledConfig, CoupledModel, MECHANICS_NAMES};
 use tirelab_core::mf::{self, MfInput, MfOutput, MfParams, Mode};
 use tirelab_core::{Inputs, ThermalConfig, ThermalModel};
 
@@ -37,15 +39,7 @@ impl ThermalStepper {
         output_every: usize,
         reserve_rows: usize,
     ) -> PyResult<()> {
-        if channels.len() != 11 {
-            return Err(PyValueError::new_err("run needs the 11 input channels"));
-        }
-        let t = t.as_slice()?;
-        let cols: Vec<&[f64]> = channels.iter().map(|c| c.as_slice()).collect::<Result<_, _>>()?;
-        if t.is_empty() || cols.iter().any(|c| c.len() != t.len()) {
-            return Err(PyValueError::new_err("channels must be non-empty and as long as t"));
-        }
-        let inputs = Inputs { t, channels: cols.try_into().expect("11 channels") };
+        let inputs = input_series(&t, &channels)?;
         self.model.reserve(&mut self.out, reserve_rows);
         let (model, out) = (&mut self.model, &mut self.out);
         // A step error carries its time, so that Python can name the telemetry row.
@@ -76,16 +70,7 @@ impl ThermalStepper {
 
     /// The recorded outputs so far, as numpy arrays; clears the record.
     fn take_outputs<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let out = std::mem::take(&mut self.out);
-        let d = PyDict::new(py);
-        d.set_item("t", out.t.into_pyarray(py))?;
-        d.set_item("layers", out.layers.into_pyarray(py))?;
-        d.set_item("ribs", out.ribs.into_pyarray(py))?;
-        d.set_item("inner_air_temperature", out.inner_air_temperature.into_pyarray(py))?;
-        d.set_item("inner_air_pressure", out.inner_air_pressure.into_pyarray(py))?;
-        d.set_item("energy", out.energy.into_pyarray(py))?;
-        d.set_item("patch", out.patch.into_pyarray(py))?;
-        Ok(d)
+        outputs_dict(py, std::mem::take(&mut self.out))
     }
 
     /// Cell temperatures, K, shape (ribs, sectors, nodes).
@@ -133,6 +118,150 @@ impl ThermalStepper {
     #[getter]
     fn inner_air_pressure(&self) -> f64 {
         self.model.inner_air_pressure()
+    }
+}
+
+fn outputs_dict(py: Python<'_>, out: Outputs) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", out.t.into_pyarray(py))?;
+    d.set_item("layers", out.layers.into_pyarray(py))?;
+    d.set_item("ribs", out.ribs.into_pyarray(py))?;
+    d.set_item("inner_air_temperature", out.inner_air_temperature.into_pyarray(py))?;
+    d.set_item("inner_air_pressure", out.inner_air_pressure.into_pyarray(py))?;
+    d.set_item("energy", out.energy.into_pyarray(py))?;
+    d.set_item("patch", out.patch.into_pyarray(py))?;
+    Ok(d)
+}
+
+fn input_series<'a>(t: &'a PyReadonlyArray1<'_, f64>, channels: &'a [PyReadonlyArray1<'_, f64>]) -> PyResult<Inputs<'a>> {
+    if channels.len() != 11 {
+        return Err(PyValueError::new_err("run needs the 11 input channels"));
+    }
+    let t = t.as_slice()?;
+    let cols: Vec<&[f64]> = channels.iter().map(|c| c.as_slice()).collect::<Result<_, _>>()?;
+    if t.is_empty() || cols.iter().any(|c| c.len() != t.len()) {
+        return Err(PyValueError::new_err("channels must be non-empty and as long as t"));
+    }
+    Ok(Inputs { t, channels: cols.try_into().expect("11 channels") })
+}
+
+/// Mechanics and thermal model in one Rust loop (tirelab_core::coupled).
+#[pyclass(module = "tirelab._core")]
+struct CoupledStepper {
+    model: CoupledModel,
+    out: Outputs,
+    mech: Vec<f64>,
+}
+
+#[pymethods]
+impl CoupledStepper {
+    #[new]
+    fn new(thermal_json: &str, coupled_json: &str, t0: f64) -> PyResult<Self> {
+        let cfg = ThermalConfig::from_json(thermal_json).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let thermal = ThermalModel::new(cfg, t0).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let ccfg: CoupledConfig = serde_json::from_str(coupled_json).map_err(|e| PyValueError::new_err(format!("mechanics: {e}")))?;
+        let model = CoupledModel::new(thermal, ccfg).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self { model, out: Outputs::default(), mech: Vec::new() })
+    }
+
+    #[pyo3(signature = (t, channels, n_steps, output_every, reserve_rows = 0))]
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        t: PyReadonlyArray1<'_, f64>,
+        channels: Vec<PyReadonlyArray1<'_, f64>>,
+        n_steps: usize,
+        output_every: usize,
+        reserve_rows: usize,
+    ) -> PyResult<()> {
+        let inputs = input_series(&t, &channels)?;
+        self.model.thermal().reserve(&mut self.out, reserve_rows);
+        self.mech.reserve(reserve_rows * MECHANICS_NAMES.len());
+        let (model, out, mech) = (&mut self.model, &mut self.out, &mut self.mech);
+        py.allow_threads(|| model.run(&inputs, n_steps, output_every, out, mech))
+            .map_err(|e| PyRuntimeError::new_err((e.t, e.message)))
+    }
+
+    fn take_outputs<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = outputs_dict(py, std::mem::take(&mut self.out))?;
+        let mech = std::mem::take(&mut self.mech);
+        let rows = mech.len() / MECHANICS_NAMES.len();
+        d.set_item("mechanics", PyArray1::from_vec(py, mech).reshape([rows, MECHANICS_NAMES.len()])?)?;
+        Ok(d)
+    }
+
+    fn temperatures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model.thermal();
+        let (ny, ns, nz) = m.shape();
+        Ok(PyArray1::from_vec(py, m.temperatures()).reshape([ny, ns, nz])?.into_any())
+    }
+
+    fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in Energy::NAMES.iter().zip(self.model.thermal().energy().as_array()) {
+            d.set_item(*k, v)?;
+        }
+        Ok(d)
+    }
+
+    fn node_layers(&self) -> Vec<usize> {
+        self.model.thermal().node_layers().to_vec()
+    }
+
+    fn node_depths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.model.thermal().node_depths().into_pyarray(py)
+    }
+
+    fn rib_centres<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.model.thermal().rib_centres().into_pyarray(py)
+    }
+
+    fn energy_residual(&self) -> f64 {
+        self.model.thermal().energy_residual()
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.model.thermal().time()
+    }
+}
+
+/// The brush model alone, stepped over input arrays in Rust.
+#[pyclass(module = "tirelab._core")]
+struct BrushStepper {
+    model: BrushModel,
+}
+
+#[pymethods]
+impl BrushStepper {
+    #[new]
+    fn new(params_json: &str) -> PyResult<Self> {
+        let p: BrushParams = serde_json::from_str(params_json).map_err(|e| PyValueError::new_err(format!("brush: {e}")))?;
+        Ok(Self { model: BrushModel::new(p).map_err(|e| PyValueError::new_err(e.to_string()))? })
+    }
+
+    /// Steps of `dt` over input columns (fz, vx, kappa, alpha, gamma, a, b,
+    /// radius, grip); returns rows of BrushOutput::NAMES.
+    fn run<'py>(&mut self, py: Python<'py>, columns: Vec<PyReadonlyArray1<'py, f64>>, dt: f64) -> PyResult<Bound<'py, PyAny>> {
+        if columns.len() != 9 {
+            return Err(PyValueError::new_err("run needs 9 input columns"));
+        }
+        let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect::<Result<_, _>>()?;
+        let n = cols[0].len();
+        if cols.iter().any(|c| c.len() != n) {
+            return Err(PyValueError::new_err("all columns must have the same length"));
+        }
+        let m = BrushOutput::NAMES.len();
+        let mut out = vec![0.0; n * m];
+        let model = &mut self.model;
+        py.allow_threads(|| {
+            for (i, row) in out.chunks_exact_mut(m).enumerate() {
+                let c = |k: usize| cols[k][i];
+                let u = BrushInput { fz: c(0), vx: c(1), kappa: c(2), alpha: c(3), gamma: c(4), a: c(5), b: c(6), radius: c(7), grip: c(8) };
+                row.copy_from_slice(&model.step(&u, dt).as_array());
+            }
+        });
+        Ok(PyArray1::from_vec(py, out).reshape([n, m])?.into_any())
     }
 }
 
@@ -206,6 +335,10 @@ fn mf_parameter_names() -> Vec<&'static str> {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ThermalStepper>()?;
     m.add_class::<PyMagicFormula>()?;
+    m.add_class::<CoupledStepper>()?;
+    m.add_class::<BrushStepper>()?;
+    m.add("MECHANICS_OUTPUTS", MECHANICS_NAMES.to_vec())?;
+    m.add("BRUSH_OUTPUTS", BrushOutput::NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(mf_parameter_names, m)?)?;
     m.add("MF_OUTPUTS", MfOutput::NAMES.to_vec())?;
     m.add("MF_LIMIT_NAMES", mf::limit::NAMES.to_vec())?;

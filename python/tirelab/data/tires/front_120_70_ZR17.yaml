@@ -55,3 +55,7 @@ heat_exchange:
       paper's 110 kg bike with a 70 kg rider
     fz_ref: 700 N
     p_ref: 2.1 bar
+
+mechanics:
+  source: Magic Formula set front_120_70_ZR17.tir (its header names its sources); grip and brush as the rear
+  magic_formula: front_120_70_ZR17.tir

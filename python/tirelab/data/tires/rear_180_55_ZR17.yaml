@@ -132,3 +132,38 @@ heat_exchange:
     h_ref: 40 W/(m^2*K)
     v_ref: 30 m/s
     exponent: 0.8
+
+# Tire mechanics (issue 3): the Magic Formula set, the brush model and the
+# compound's grip against temperature.
+mechanics:
+  source: Magic Formula set rear_180_55_ZR17.tir (its header names its sources)
+  magic_formula: rear_180_55_ZR17.tir
+  grip:
+    source: >-
+      assumption for a medium racing compound: grip factor on mu peaking at the
+      optimum of the window (95 degC, tread core), 20 % lower cold and 15 % lower
+      overheated, the shape of the mu(T) curves of filled rubbers (Persson 2001,
+      friction against temperature at fixed sliding speed)
+    layer: tread_core
+    law: table
+    temperature_unit: degC
+    points: [[0, 0.72], [20, 0.80], [60, 0.92], [95, 1.00], [130, 0.93], [170, 0.85]]
+  brush:
+    source: >-
+      tread stiffness per unit area so that the brush cornering stiffness 2 c_p a^2
+      with c_p = k 2b equals the Magic Formula's 13 Fz at FNOMIN for its patch
+      (a = 40 mm, 2b = 62 mm): k1 + k2 = 7.2e7 N/m^3, split evenly between the
+      equilibrium spring and a Maxwell arm of 1 ms relaxation time (assumption,
+      tread rubber storage modulus doubling from low to high frequency);
+      friction law of the form of Sharma et al. (2019) with mu values of a racing
+      slick on dry asphalt (assumption); vertical stiffness of a 6 mm tread of
+      E = 5 MPa (assumption); texture: dense asphalt MPD 0.8 mm (assumption)
+    bristles: 100
+    rows: 1
+    longitudinal: {k1: 3.6e7 N/m^3, k2: 3.6e7 N/m^3, eta: 3.6e4 N*s/m^3}
+    lateral: {k1: 3.6e7 N/m^3, k2: 3.6e7 N/m^3, eta: 3.6e4 N*s/m^3}
+    friction_x: {mu_static: 1.6, mu_coulomb: 1.1, v_stribeck: 3 m/s}
+    friction_y: {mu_static: 1.55, mu_coulomb: 1.05, v_stribeck: 3 m/s}
+    pressure_exponent: 2
+    camber_spin_factor: 0.5
+    vertical: {k1: 8.0e8 N/m^3, k2: 8.0e8 N/m^3, eta: 1.0e5 N*s/m^3}

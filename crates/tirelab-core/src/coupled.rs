@@ -1,0 +1,251 @@
+//! Tire mechanics and the thermal model advanced together, coupled both ways:
+//! the mechanics give forces and sliding power to the thermal model; the
+//! tread temperature sets the grip (a compound curve mu(T), or a WLF-shifted
+//! master curve mu(log10(aT v))) and the inner-air pressure sets the pressure
+//! terms of the Magic Formula and the size of the brush model's patch.
+
+use serde::Deserialize;
+
+use crate::brush::{BrushInput, BrushModel, BrushParams};
+use crate::mf::{MagicFormula, MfInput, MfParams, Mode, Relaxation};
+use crate::solver::{sliding_power, Inputs, Outputs, Sample, ThermalModel};
+use crate::{ConfigError, StepError, N_LAYERS};
+
+/// Grip factor multiplying the friction coefficients.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case")]
+pub enum GripCurve {
+    /// Factor against temperature (K), linear between points, held beyond.
+    Table { temperature: Vec<f64>, factor: Vec<f64> },
+    /// Williams-Landel-Ferry shift log10 aT = -c1 (T - t_ref) / (c2 + T - t_ref)
+    /// of a master curve: factor against log10(aT v / (1 m/s)).
+    Wlf { c1: f64, c2: f64, t_ref: f64, log_speed: Vec<f64>, factor: Vec<f64> },
+}
+
+fn interpolate(x: &[f64], y: &[f64], v: f64) -> f64 {
+    let i = x.partition_point(|&xi| xi <= v);
+    if i == 0 {
+        return y[0];
+    }
+    if i == x.len() {
+        return y[x.len() - 1];
+    }
+    let f = (v - x[i - 1]) / (x[i] - x[i - 1]);
+    y[i - 1] + f * (y[i] - y[i - 1])
+}
+
+impl GripCurve {
+    fn validate(&self) -> Result<(), ConfigError> {
+        let (x, y, key) = match self {
+            GripCurve::Table { temperature, factor } => (temperature, factor, "grip.points"),
+            GripCurve::Wlf { log_speed, factor, c2, .. } => {
+                if !(*c2 > 0.0) {
+                    return Err(ConfigError::new("grip.c2", "must be > 0"));
+                }
+                (log_speed, factor, "grip.master_curve")
+            }
+        };
+        if x.is_empty() || x.len() != y.len() || x.windows(2).any(|w| w[1] <= w[0]) || y.iter().any(|f| !(*f > 0.0)) {
+            return Err(ConfigError::new(key, "needs increasing abscissae and factors > 0, as many of each"));
+        }
+        Ok(())
+    }
+
+    /// The factor at tread temperature `t` (K) and sliding speed `v` (m/s).
+    pub fn factor(&self, t: f64, v: f64) -> f64 {
+        match self {
+            GripCurve::Table { temperature, factor } => interpolate(temperature, factor, t),
+            GripCurve::Wlf { c1, c2, t_ref, log_speed, factor } => {
+                let dt = (t - t_ref).max(-0.95 * c2); // the WLF form diverges at T = t_ref - c2
+                let log_at = -c1 * dt / (c2 + dt);
+                interpolate(log_speed, factor, log_at + v.abs().max(1e-6).log10())
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum MechanicsConfig {
+    Mf {
+        params: MfParams,
+        #[serde(default = "yes")]
+        limits: bool,
+        #[serde(default = "yes")]
+        alpha_star: bool,
+        /// First-order slip relaxation (else steady state).
+        #[serde(default = "yes")]
+        transient: bool,
+    },
+    Brush { params: BrushParams },
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct CoupledConfig {
+    pub mechanics: MechanicsConfig,
+    pub grip: Option<GripCurve>,
+    /// Layer whose temperature under the patch sets the grip (1: tread core).
+    #[serde(default = "tread_core")]
+    pub grip_layer: usize,
+    /// Temperature and pressure feed back into the mechanics.
+    pub coupled: bool,
+}
+
+fn tread_core() -> usize {
+    1
+}
+
+enum Mechanics {
+    Mf { mf: MagicFormula, mode: Mode, relax: Option<Relaxation>, sigma: (f64, f64), lmu: (f64, f64) },
+    Brush(Box<BrushModel>),
+}
+
+/// What the mechanics give per recorded instant.
+pub const MECHANICS_NAMES: [&str; 14] = [
+    "Fx", "Fy", "Mz", "Mx", "My", "friction_power", "hysteresis_power", "grip", "T_grip", "p_gauge",
+    "contact_area", "a", "b", "sliding_share",
+];
+
+pub struct CoupledModel {
+    thermal: ThermalModel,
+    mechanics: Mechanics,
+    grip: Option<GripCurve>,
+    grip_layer: usize,
+    coupled: bool,
+    p_gauge0: f64,
+    last: [f64; 14],
+}
+
+impl CoupledModel {
+    pub fn new(thermal: ThermalModel, cfg: CoupledConfig) -> Result<Self, ConfigError> {
+        if let Some(g) = &cfg.grip {
+            g.validate()?;
+        }
+        if cfg.grip_layer >= N_LAYERS {
+            return Err(ConfigError::new("grip.layer", "not a layer"));
+        }
+        let mechanics = match cfg.mechanics {
+            MechanicsConfig::Mf { params, limits, alpha_star, transient } => {
+                let lmu = (params.lmux, params.lmuy);
+                let mf = MagicFormula::new(params)?;
+                Mechanics::Mf { mf, mode: Mode { limits, alpha_star }, relax: transient.then(Relaxation::default), sigma: (0.0, 0.0), lmu }
+            }
+            MechanicsConfig::Brush { params } => Mechanics::Brush(Box::new(BrushModel::new(params)?)),
+        };
+        let p_gauge0 = thermal.inner_air_gauge_pressure();
+        Ok(Self { thermal, mechanics, grip: cfg.grip, grip_layer: cfg.grip_layer, coupled: cfg.coupled, p_gauge0, last: [0.0; 14] })
+    }
+
+    pub fn thermal(&self) -> &ThermalModel {
+        &self.thermal
+    }
+
+    /// One step of dt: mechanics at the step-mean kinematics `k` (its Fx, Fy
+    /// are ignored and replaced), then the thermal model.
+    pub fn step(&mut self, k: &Sample) -> Result<(), StepError> {
+        let dt = self.thermal.dt();
+        let (p_gauge, t_grip) = if self.coupled {
+            (self.thermal.inner_air_gauge_pressure(), self.thermal.contact_temperature(self.grip_layer))
+        } else {
+            (self.p_gauge0, f64::NAN)
+        };
+        let slide_speed = k.vx.abs() * (k.slip_ratio.powi(2) + k.slip_angle.tan().powi(2)).sqrt();
+        let grip = match (&self.grip, self.coupled) {
+            (Some(g), true) => g.factor(t_grip, slide_speed),
+            _ => 1.0,
+        };
+        let mut u = *k;
+        let mut row = [0.0; 14];
+        let sliding = match &mut self.mechanics {
+            Mechanics::Mf { mf, mode, relax, sigma, lmu } => {
+                {
+                    let p = mf.params_mut();
+                    p.lmux = lmu.0 * grip;
+                    p.lmuy = lmu.1 * grip;
+                }
+                let input = MfInput {
+                    fz: k.fz,
+                    kappa: k.slip_ratio,
+                    alpha: k.slip_angle,
+                    gamma: k.camber,
+                    vx: k.vx,
+                    pressure: if self.coupled { p_gauge } else { 0.0 },
+                    omega: 0.0,
+                };
+                let input = match relax {
+                    Some(r) => r.advance(&input, dt, sigma.0, sigma.1),
+                    None => input,
+                };
+                let o = mf.evaluate(&input, *mode);
+                *sigma = (o.sigma_x, o.sigma_y);
+                u.fx = o.fx;
+                u.fy = o.fy;
+                row[2] = o.mz;
+                row[3] = o.mx;
+                row[4] = o.my;
+                row[10] = if o.fz > 0.0 { std::f64::consts::PI * o.a * o.b } else { 0.0 };
+                row[11] = o.a;
+                row[12] = o.b;
+                sliding_power(&u)
+            }
+            Mechanics::Brush(brush) => {
+                let patch = self.thermal.contact_patch(k.fz, k.camber)?;
+                let (a, b) = patch.map_or((0.0, 0.0), |(l, w, _)| (0.5 * l, 0.5 * w));
+                let input = BrushInput {
+                    fz: k.fz,
+                    vx: k.vx,
+                    kappa: k.slip_ratio,
+                    alpha: k.slip_angle,
+                    gamma: k.camber,
+                    a,
+                    b,
+                    radius: self.thermal.unloaded_radius(),
+                    grip,
+                };
+                let o = brush.step(&input, dt);
+                u.fx = o.fx;
+                u.fy = o.fy;
+                row[2] = o.mz;
+                row[6] = o.hysteresis_power;
+                row[10] = o.contact_area;
+                row[11] = a;
+                row[12] = b;
+                row[13] = o.sliding_share;
+                o.friction_power
+            }
+        };
+        row[0] = u.fx;
+        row[1] = u.fy;
+        row[5] = sliding;
+        row[7] = grip;
+        row[8] = t_grip;
+        row[9] = p_gauge;
+        self.last = row;
+        self.thermal.step_with(&u, Some(sliding))
+    }
+
+    /// Runs `n_steps` on the kinematics, recording thermal and mechanics every `output_every`.
+    pub fn run(&mut self, inputs: &Inputs, n_steps: usize, output_every: usize, out: &mut Outputs, mech: &mut Vec<f64>) -> Result<(), StepError> {
+        let every = output_every.max(1);
+        let dt = self.thermal.dt();
+        let mut cursor = 0;
+        if out.t.is_empty() {
+            self.thermal.record(out);
+            mech.extend(self.last);
+        }
+        for n in 1..=n_steps {
+            let t = self.thermal.time();
+            let k = inputs.mean(t, t + dt, &mut cursor);
+            self.step(&k)?;
+            if n % every == 0 {
+                self.thermal.record(out);
+                mech.extend(self.last);
+            }
+        }
+        Ok(())
+    }
+}

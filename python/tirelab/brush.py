@@ -1,0 +1,88 @@
+"""The brush model with viscoelastic bristles (Rust core): standalone use on
+input arrays, and the description the coupled model reads."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import _core, texture
+from .errors import ParameterError
+from .tire import BrushSpec, Tire
+
+OUTPUTS = tuple(_core.BRUSH_OUTPUTS)
+
+
+def core_params(spec: BrushSpec, folder: Path | None = None) -> dict:
+    """BrushSpec (SI) -> the JSON dict of tirelab_core::brush::BrushParams."""
+    p = {
+        "bristles": spec.bristles,
+        "rows": spec.rows,
+        "longitudinal": spec.longitudinal.to_core(),
+        "lateral": spec.lateral.to_core(),
+        "friction_x": spec.friction_x.model_dump(),
+        "friction_y": spec.friction_y.model_dump(),
+        "pressure_exponent": spec.pressure_exponent,
+        "camber_spin_factor": spec.camber_spin_factor,
+        "vertical": spec.vertical.to_core() if spec.vertical else None,
+        "texture": None,
+    }
+    t = spec.texture
+    if t is not None:
+        if spec.vertical is None:
+            raise ParameterError("mechanics.brush.vertical: a texture needs the vertical bristle stiffness")
+        if t.file:
+            path = Path(t.file) if Path(t.file).is_absolute() else (folder or Path.cwd()) / t.file
+            z, spacing = texture.read_profile(path)
+            lines = [z]
+        else:
+            spacing = 0.5e-3
+            lines = texture.generate(t.mean_profile_depth, t.wavelength, rows=spec.rows, spacing=spacing, seed=t.seed)
+        p["texture"] = {"spacing": spacing, "heights": [list(map(float, line)) for line in lines],
+                        "wavelength": t.wavelength}
+    return p
+
+
+class Brush:
+    """A brush model stepped in Rust. Inputs are SI arrays of one length
+    (scalars broadcast): Fz, vx, kappa, alpha, gamma, patch half length `a`
+    and half width `b`, rolling radius and grip factor."""
+
+    def __init__(self, spec: BrushSpec, folder: Path | None = None):
+        self.spec = spec
+        try:
+            self._core = _core.BrushStepper(json.dumps(core_params(spec, folder)))
+        except ValueError as e:
+            raise ParameterError(f"mechanics.{e}") from None
+
+    @classmethod
+    def from_tire(cls, tire: Tire | str) -> "Brush":
+        tire = Tire.load(tire) if isinstance(tire, str) else tire
+        if tire.spec.mechanics is None or tire.spec.mechanics.brush is None:
+            raise ParameterError(f"{tire.where}: key 'mechanics.brush' is missing")
+        return cls(tire.spec.mechanics.brush, tire.folder)
+
+    def with_changes(self, **changes) -> "Brush":
+        """A copy with some fields of the spec replaced (e.g. texture=None)."""
+        return Brush(self.spec.model_copy(update=changes))
+
+    def run(self, *, fz, vx, a, b, kappa=0.0, alpha=0.0, gamma=0.0, radius=0.3, grip=1.0, dt=1e-3) -> pd.DataFrame:
+        cols = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (fz, vx, kappa, alpha, gamma, a, b, radius, grip)))
+        flat = [np.ascontiguousarray(c.ravel()) for c in cols]
+        for name, c in zip(("fz", "vx", "kappa", "alpha", "gamma", "a", "b", "radius", "grip"), flat):
+            if not np.all(np.isfinite(c)):
+                raise ParameterError(f"{name}: not a finite number at row {int(np.flatnonzero(~np.isfinite(c))[0])}")
+        return pd.DataFrame(self._core.run(flat, float(dt)), columns=OUTPUTS)
+
+    def steady(self, *, fz, vx, a, b, kappa=0.0, alpha=0.0, gamma=0.0, radius=0.3, grip=1.0, passes=3.0,
+               steps_per_pass=20) -> pd.Series:
+        """The state after the tread has rolled `passes` patch lengths at
+        constant inputs (the transient dies out once every bristle is new)."""
+        dt = 2 * a / max(abs(vx) * (1 + kappa), 1e-9) / steps_per_pass
+        n = int(np.ceil(passes * steps_per_pass))
+        out = self.run(fz=np.full(n, fz), vx=vx, a=a, b=b, kappa=kappa, alpha=alpha, gamma=gamma, radius=radius,
+                       grip=grip, dt=dt)
+        return out.iloc[-1]
