@@ -310,8 +310,9 @@ impl BrushModel {
             while row.front().is_some_and(|b| b.x > a) {
                 row.pop_front();
             }
-            // A bristle entering at x < a has stuck since it crossed the edge.
-            let since_edge = |x: f64| if v_roll.abs() > 0.0 { (a - x) / v_roll.abs() } else { 0.0 };
+            // A bristle entering at x < a has stuck since it crossed the edge; the
+            // stick update below adds this substep's share, so start it one h earlier.
+            let since_edge = |x: f64| if v_roll.abs() > 0.0 { (a - x) / v_roll.abs() - h } else { 0.0 };
             loop {
                 let next = row.front().map_or(a - 0.5 * spacing, |b| b.x + spacing);
                 if next > a {
