@@ -163,3 +163,21 @@ def test_texture_lowers_the_real_contact_area(record):
     assert areas[0] < nominal and areas[0] > areas[1] > areas[2] > 0
     assert stiff < areas[1]
     record("texture: area(MPD 1.2 mm) / area(MPD 0.3 mm) (< 1)", areas[2] / areas[0], 1.0, "")
+
+
+def test_slip_power_is_all_dissipated(record):
+    """Energy: in the steady state the power the road does against the slip,
+    -(Fx Vsx + Fy Vsy) with Vsx = -kappa vx, Vsy = vx tan(alpha), is all
+    dissipated: sliding at the tips plus the tread losses (dashpots and the
+    elastic energy the bristles carry out of the patch). The update is exact
+    in energy per substep, but its work uses the force at mid-substep where
+    -F.Vs uses the reported end-of-substep force: they differ by O(1/N),
+    about 1 % at N = 200 and 0.24 % at N = 800 (measured, about 2/N). Viscoelastic
+    bristles, Stribeck friction, combined slip; limit 5e-3 at N = 800 (4/N)."""
+    brush = Brush(spec(800, k2=K, eta=K * 1e-3, mu_s=1.4, mu_c=1.0))
+    worst = 0.0
+    for k, a in ((0.0, 0.02), (0.03, 0.05), (-0.1, 0.1), (0.05, 0.0)):
+        out = steady(brush, kappa=k, alpha=a)
+        work = -(out["Fx"] * (-k * 20.0) + out["Fy"] * 20.0 * np.tan(a))
+        worst = max(worst, abs(out["friction_power"] + out["hysteresis_power"] - work) / work)
+    record("brush: sliding + tread losses = slip power (800 bristles)", worst, 5e-3, "rel")

@@ -142,7 +142,8 @@ pub struct BrushOutput {
     pub mz: f64,
     /// Power dissipated by sliding at the bristle tips, W.
     pub friction_power: f64,
-    /// Power dissipated in the bristle dashpots (tread hysteresis), W.
+    /// Power lost in the tread, W: the bristle dashpots, and the elastic energy
+    /// of bristles leaving the patch or the road (tread hysteresis).
     pub hysteresis_power: f64,
     /// Real contact area (bristles carrying load), m^2.
     pub contact_area: f64,
@@ -298,16 +299,24 @@ impl BrushModel {
 
         let mut out = BrushOutput::default();
         let (mut load_total, mut load_sliding) = (0.0, 0.0);
+        let mut released = 0.0;
         for (j, row) in self.rows.iter_mut().enumerate() {
             // Roll: every bristle moves back; those past the trailing edge leave,
             // new undeformed ones enter at the leading edge.
+            // A bristle that leaves keeps nothing of its elastic energy: it is
+            // lost in the tread (counted with the dashpot losses).
+            let stored = |b: &Bristle| {
+                0.5 * (kx1 * b.dx * b.dx + kx2 * (b.dx - b.px).powi(2) + ky1 * b.dy * b.dy + ky2 * (b.dy - b.py).powi(2))
+            };
             for b in row.iter_mut() {
                 b.x -= v_roll * h;
             }
-            while row.back().is_some_and(|b| b.x < -a) {
+            while let Some(b) = row.back().filter(|b| b.x < -a).copied() {
+                released += stored(&b);
                 row.pop_back();
             }
-            while row.front().is_some_and(|b| b.x > a) {
+            while let Some(b) = row.front().filter(|b| b.x > a).copied() {
+                released += stored(&b);
                 row.pop_front();
             }
             // A bristle entering at x < a has stuck since it crossed the edge; the
@@ -364,15 +373,21 @@ impl BrushModel {
             for (b, &q) in row.iter_mut().zip(&self.loads) {
                 if q <= 0.0 {
                     // Out of contact: the tread springs back.
+                    released += stored(b);
                     *b = Bristle { x: b.x, ..Default::default() };
                     continue;
                 }
                 out.contact_area += cell;
                 load_total += q;
-                // Stick trial: the tip stays on the road while the base slips.
+                // Operator split, exact in energy: (1) the tip sticks while the
+                // base slips (work in); (2) the dashpots relax at that deflection
+                // (their loss); (3) if the force is outside the friction ellipse
+                // the tip slides back to it (all the elastic energy released is
+                // lost at the road: friction, and the stick-slip jump itself).
                 let tx = b.dx - vsx * h;
                 let ty = b.dy - (vsy + spin * v_roll * b.x) * h;
                 let (px, py) = (tx + (b.px - tx) * wx, ty + (b.py - ty) * wy);
+                out.hysteresis_power += 0.5 * (kx2 * ((tx - b.px).powi(2) - (tx - px).powi(2)) + ky2 * ((ty - b.py).powi(2) - (ty - py).powi(2))) / h;
                 let fxt = kx1 * tx + kx2 * (tx - px);
                 let fyt = ky1 * ty + ky2 * (ty - py);
                 let mux = grip * fx_law.mu(b.vx);
@@ -384,30 +399,31 @@ impl BrushModel {
                     b.vx = 0.0;
                     b.vy = 0.0;
                 } else {
-                    // Slide: the force returns to the friction ellipse along the trial
-                    // force; the deflection that carries it, given the dashpots.
+                    // The force returns to the friction ellipse along the trial force;
+                    // the deflection that carries it, with the dashpots held.
                     fx = fxt / ratio;
                     fy = fyt / ratio;
                     dx = (fx + kx2 * px) / (kx1 + kx2);
                     dy = (fy + ky2 * py) / (ky1 + ky2);
                     b.vx = (tx - dx) / h;
                     b.vy = (ty - dy) / h;
-                    out.friction_power += (fx * b.vx + fy * b.vy).abs();
+                    let energy = |d: f64, p: f64, k1: f64, k2: f64| 0.5 * (k1 * d * d + k2 * (d - p).powi(2));
+                    out.friction_power += (energy(tx, px, kx1, kx2) - energy(dx, px, kx1, kx2) + energy(ty, py, ky1, ky2)
+                        - energy(dy, py, ky1, ky2))
+                        / h;
                     load_sliding += q;
                 }
-                // Dashpot power: eta (d p / dt)^2, from the arm's displacement change.
-                let (dpx, dpy) = (dx + (b.px - dx) * wx - b.px, dy + (b.py - dy) * wy - b.py);
-                out.hysteresis_power += ex * (dpx / h).powi(2) + ey * (dpy / h).powi(2);
                 b.dx = dx;
                 b.dy = dy;
-                b.px += dpx;
-                b.py += dpy;
+                b.px = px;
+                b.py = py;
                 out.fx += fx;
                 out.fy += fy;
                 out.mz += b.x * fy - y * fx;
             }
         }
         out.sliding_share = if load_total > 0.0 { load_sliding / load_total } else { 0.0 };
+        out.hysteresis_power += released / h;
         out
     }
 }

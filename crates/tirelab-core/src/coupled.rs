@@ -8,7 +8,7 @@ use serde::Deserialize;
 
 use crate::brush::{BrushInput, BrushModel, BrushParams};
 use crate::mf::{MagicFormula, MfInput, MfParams, Mode, Relaxation};
-use crate::solver::{sliding_power, Inputs, Outputs, Sample, ThermalModel};
+use crate::solver::{sliding_power, Inputs, MechanicsHeat, Outputs, Sample, ThermalModel};
 use crate::{ConfigError, StepError, N_LAYERS};
 
 /// Grip factor multiplying the friction coefficients.
@@ -160,7 +160,7 @@ impl CoupledModel {
         };
         let mut u = *k;
         let mut row = [0.0; 14];
-        let sliding = match &mut self.mechanics {
+        let heat = match &mut self.mechanics {
             Mechanics::Mf { mf, mode, relax, sigma, lmu } => {
                 {
                     let p = mf.params_mut();
@@ -190,7 +190,7 @@ impl CoupledModel {
                 row[10] = if o.fz > 0.0 { std::f64::consts::PI * o.a * o.b } else { 0.0 };
                 row[11] = o.a;
                 row[12] = o.b;
-                sliding_power(&u)
+                MechanicsHeat { sliding: sliding_power(&u), tread: 0.0 }
             }
             Mechanics::Brush(brush) => {
                 let patch = self.thermal.contact_patch(k.fz, k.camber)?;
@@ -215,17 +215,17 @@ impl CoupledModel {
                 row[11] = a;
                 row[12] = b;
                 row[13] = o.sliding_share;
-                o.friction_power
+                MechanicsHeat { sliding: o.friction_power, tread: o.hysteresis_power }
             }
         };
         row[0] = u.fx;
         row[1] = u.fy;
-        row[5] = sliding;
+        row[5] = heat.sliding;
         row[7] = grip;
         row[8] = t_grip;
         row[9] = p_gauge;
         self.last = row;
-        self.thermal.step_with(&u, Some(sliding))
+        self.thermal.step_with(&u, Some(heat))
     }
 
     /// Runs `n_steps` on the kinematics, recording thermal and mechanics every `output_every`.

@@ -158,6 +158,17 @@ struct Exchange {
 struct Sources {
     friction: f64,
     sel: f64,
+    /// Hysteresis of the tread given by a mechanics model, spread over the tread layers.
+    tread: f64,
+}
+
+/// Heat a mechanics model computed for a step, W.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MechanicsHeat {
+    /// Sliding power at the road (before the share that enters the tire).
+    pub sliding: f64,
+    /// Power lost in the tread rubber (bristle hysteresis).
+    pub tread: f64,
 }
 
 /// Sliding power of the global forces (paper eq. 8): each direction's force
@@ -198,6 +209,8 @@ pub struct ThermalModel {
     materials: Vec<Enthalpy>,
     sel_weights: [f64; N_LAYERS],
     layer_thickness: [f64; N_LAYERS],
+    /// Tread surface + core + base.
+    tread_thickness: f64,
     /// State: volumetric enthalpy and temperature per cell (node-major, see `idx`).
     h: Vec<f64>,
     temp: Vec<f64>,
@@ -292,6 +305,7 @@ impl ThermalModel {
             node_layer,
             materials,
             sel_weights,
+            tread_thickness: layer_thickness[..3].iter().sum(),
             layer_thickness,
             h,
             cap: vec![0.0; n],
@@ -481,14 +495,16 @@ impl ThermalModel {
         self.step_with(u, None)
     }
 
-    /// One step with the sliding power given by a mechanics model (W, before
-    /// the share that enters the tire) instead of eq. 8 of the global forces.
-    pub fn step_with(&mut self, u: &Sample, sliding: Option<f64>) -> Result<(), StepError> {
+    /// One step with the heat given by a mechanics model instead of eq. 8 of
+    /// the global forces (and, from a brush model, the tread hysteresis).
+    pub fn step_with(&mut self, u: &Sample, heat: Option<MechanicsHeat>) -> Result<(), StepError> {
         let p_gauge = self.inner_air_pressure() - self.cfg.inner_air.ambient_pressure;
         let contact = self.place_patch(u, p_gauge)?;
+        let heat = heat.unwrap_or(MechanicsHeat { sliding: sliding_power(u), tread: 0.0 });
         // The share of the sliding power that enters the tire (the rest heats the road).
-        let friction = self.cfg.friction.as_ref().map_or(0.0, |f| f.share_to_tire * sliding.unwrap_or_else(|| sliding_power(u)));
+        let friction = self.cfg.friction.as_ref().map_or(0.0, |f| f.share_to_tire * heat.sliding);
         let sources = Sources {
+            tread: if contact.is_some() && self.cfg.strain_energy_loss.is_some() { heat.tread } else { 0.0 },
             friction: if contact.is_some() { friction } else { 0.0 },
             sel: if contact.is_some() { strain_energy_loss(&self.cfg, u, p_gauge) } else { 0.0 },
         };
@@ -629,7 +645,8 @@ impl ThermalModel {
         let t_air_inner = self.air_temperature;
         for k in 0..nz {
             let layer = self.node_layer[k];
-            let sel_k = sources.sel * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer];
+            let sel_k = sources.sel * self.sel_weights[layer] * self.dz[k] / self.layer_thickness[layer]
+                + if layer < 3 { sources.tread * self.dz[k] / self.tread_thickness } else { 0.0 };
             let src_k = sel_k + if k == 0 { sources.friction } else { 0.0 };
             let cap_k = self.dz[k] / dt;
             let last = if k + 1 == nz { 1.0 } else { 0.0 };
@@ -695,7 +712,7 @@ impl ThermalModel {
             }
         }
         let weight_sum: f64 = self.col_weight.iter().sum();
-        let mut power = [sources.friction * weight_sum, sources.sel * weight_sum * self.sel_weights.iter().sum::<f64>(), 0.0, 0.0, 0.0];
+        let mut power = [sources.friction * weight_sum, (sources.sel * self.sel_weights.iter().sum::<f64>() + sources.tread) * weight_sum, 0.0, 0.0, 0.0];
         for c in 0..ncol {
             power[2] += self.col_road[c] * (u.t_track - self.lin[c]);
             power[3] += self.col_out[c] * (u.t_air - self.lin[c]);
