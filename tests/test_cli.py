@@ -15,7 +15,7 @@ def tirelab(*args, cwd=None):
 
 def test_help_everywhere():
     for cmd in ([], ["thermal"], ["telemetry", "slalom"], ["telemetry", "corner"], ["telemetry", "straight"],
-                ["tires", "list"], ["tires", "show"], ["demo"]):
+                ["tires", "list"], ["tires", "show"], ["demo"], ["mechanics", "curves"], ["mechanics", "run"]):
         r = tirelab(*cmd, "--help")
         assert r.returncode == 0 and "Usage" in r.stdout, cmd
 
@@ -72,3 +72,33 @@ def test_demo(tmp_path):
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
     assert set(summary) == {"front", "rear"} and summary["rear"]["tire"] == "rear_180_55_ZR17"
     assert "tread core against the compound window" in r.stdout
+
+
+def test_mechanics_curves_and_run(tmp_path):
+    r = tirelab("mechanics", "curves", "--tire", "front_120_70_ZR17", "--cambers", "0 deg,40 deg", "--loads", "400 N,700 N",
+                "--out", tmp_path / "curves")
+    assert r.returncode == 0, r.stderr
+    import pandas as pd
+
+    curves = pd.read_csv(tmp_path / "curves" / "curves.csv")
+    assert set(curves["camber[deg]"].round(6)) == {0.0, 40.0} and set(curves["Fz[N]"]) == {400.0, 700.0}
+    assert (tmp_path / "curves" / "curves.png").stat().st_size > 10_000
+    tel = tmp_path / "slalom.csv"
+    assert tirelab("telemetry", "slalom", "--out", tel, "--duration", "6 s").returncode == 0
+    for extra in (["--coupled"], ["--brush"]):
+        r = tirelab("mechanics", "run", tel, "--tire", "rear_180_55_ZR17", "--out", tmp_path / extra[0][2:], "--ribs", "4",
+                    "--no-figures", *extra)
+        assert r.returncode == 0, r.stderr
+        channels = pd.read_csv(tmp_path / extra[0][2:] / "channels.csv")
+        assert {"Fy[N]", "Mz[N*m]", "grip[-]", "friction_power[W]"} <= set(channels.columns)
+        assert channels["Fy[N]"].abs().max() > 100
+
+
+def test_mechanics_errors_are_one_line(tmp_path):
+    bad = tmp_path / "bad.tir"
+    bad.write_text("[MODEL]\nFITTYP = 61\n[DIMENSION]\nUNLOADED_RADIUS = abc\n")
+    r = tirelab("mechanics", "curves", "--tire", bad)
+    assert r.returncode == 2 and "line 4, [DIMENSION] UNLOADED_RADIUS: 'abc' is not a number" in r.stderr
+    assert "Traceback" not in r.stderr
+    r = tirelab("mechanics", "curves", "--tire", "no_such_tire")
+    assert r.returncode == 2 and "no such .tir file" in r.stderr

@@ -25,7 +25,10 @@ app = typer.Typer(help="tirelab: open multi-physical racing tire model.", no_arg
 tires_app = typer.Typer(help="Shipped tire parameter sets.", no_args_is_help=True)
 telemetry_app = typer.Typer(help="Generate tire telemetry for a maneuver (quasi-steady motorcycle).", no_args_is_help=True)
 app.add_typer(tires_app, name="tires")
+mechanics_app = typer.Typer(help="Tire mechanics: Magic Formula curves, mechanics with the thermal model.",
+                            no_args_is_help=True)
 app.add_typer(telemetry_app, name="telemetry")
+app.add_typer(mechanics_app, name="mechanics")
 out = Console(width=None if sys.stdout.isatty() else 120)
 
 
@@ -165,6 +168,71 @@ def telemetry_straight(
                               braking=_quantity(braking, "m/s^2", "--braking"), hold=_quantity(hold, "s", "--hold"),
                               conditions=ctx.obj)
     _write_generated(runs, out_file, wheel)
+
+
+def _magic_formula(tire: str):
+    """A `.tir` file or shipped set by name, or the Magic Formula named by a tire YAML."""
+    from .coupled import _tir_path
+    from .magic_formula import MagicFormula
+
+    if tire.endswith((".yaml", ".yml")) or tire in Tire.names():
+        t = Tire.load(tire)
+        if t.spec.mechanics is None:
+            raise TirelabError(f"{t.where}: key 'mechanics' is missing")
+        return MagicFormula.load(_tir_path(t, t.spec.mechanics.magic_formula))
+    return MagicFormula.load(tire)
+
+
+@mechanics_app.command("curves")
+def mechanics_curves(
+    tire: str = typer.Option(..., "--tire", help="shipped tire or .tir name, a tire YAML or a .tir file"),
+    out_dir: Path = typer.Option(Path("curves"), "--out", help="folder for curves.csv and curves.png"),
+    loads: Optional[str] = typer.Option(None, help="loads, comma separated, e.g. '500 N,1100 N' (default 0.5/1/1.5 FNOMIN)"),
+    cambers: str = typer.Option("0 deg", help="cambers, comma separated, e.g. '0 deg,30 deg,50 deg'"),
+    speed: Optional[str] = typer.Option(None, help="forward speed (default LONGVL of the file)"),
+):
+    """Fy-alpha, Mz-alpha and Fx-kappa at several loads and cambers: CSV and PNG."""
+    from . import plots
+
+    mf = _magic_formula(tire)
+    fz = None if loads is None else [_quantity(x, "N", "--loads") for x in loads.split(",")]
+    g = [_quantity(x, "rad", "--cambers") for x in cambers.split(",")]
+    curves = mf.curves(loads=fz, cambers=g, vx=_quantity(speed, "m/s", "--speed"))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    table = curves.assign(slip=curves.slip.where(curves.sweep == "kappa", curves.slip * 180 / 3.141592653589793),
+                          gamma=curves.gamma * 180 / 3.141592653589793)
+    table = table.rename(columns={"Fz": "Fz[N]", "gamma": "camber[deg]", "slip": "slip[deg or -]", "Fx": "Fx[N]",
+                                  "Fy": "Fy[N]", "Mz": "Mz[N*m]"})
+    table.to_csv(out_dir / "curves.csv", index=False, float_format="%.6g")
+    plots.mechanics_curves(curves, f"{Path(mf.tir.source).name}: MF {mf.version / 10:.1f}", path=out_dir / "curves.png")
+    out.print(f"curves of {Path(mf.tir.source).name} in {out_dir}/ (curves.csv, curves.png)")
+
+
+@mechanics_app.command("run")
+def mechanics_run(
+    kinematics: Path = typer.Argument(..., help="kinematics file (Fz vx slip_ratio slip_angle camber T_air T_track)"),
+    tire: str = typer.Option(..., "--tire", help="shipped tire name or YAML file"),
+    brush: bool = typer.Option(False, "--brush", help="brush model instead of the Magic Formula"),
+    coupled: bool = typer.Option(False, "--coupled", help="grip and pressure follow the thermal state"),
+    out_dir: Path = typer.Option(Path("out"), "--out", help="folder for results and figures"),
+    ribs: Optional[int] = typer.Option(None, help="lateral ribs (1-16; default: the tire's)"),
+    initial_temperature: Optional[str] = typer.Option(None, help="start temperature, e.g. '80 degC' (default: air)"),
+    figures: bool = typer.Option(True, help="write PNG figures"),
+):
+    """Forces and temperatures of TIRE from KINEMATICS (mechanics + thermal model)."""
+    from .coupled import simulate_tire
+
+    t = Tire.load(tire)
+    result = simulate_tire(t, Telemetry.read(kinematics, kinematics=True), mechanics="brush" if brush else "mf",
+                           coupled=coupled, ribs=ribs,
+                           initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature"),
+                           progress=sys.stderr.isatty())
+    result.write(out_dir, figures=figures)
+    _print_summary({t.name: result.summary()})
+    m = result.summary()["mechanics"]
+    out.print(f"{m['model']} ({'coupled' if coupled else 'uncoupled'}): peak |Fy| {m['peak |Fy| [N]']:.0f} N, "
+              f"peak |Fx| {m['peak |Fx| [N]']:.0f} N, mean sliding power {m['mean sliding power [W]']:.0f} W")
+    out.print(f"results in {out_dir}/")
 
 
 @app.command()

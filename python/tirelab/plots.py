@@ -67,3 +67,25 @@ def _finish(fig, path):
         fig.savefig(path, dpi=110)
         plt.close(fig)
     return fig
+
+
+def mechanics_curves(curves, title: str, path=None):
+    """Fy-alpha, Mz-alpha and Fx-kappa of MagicFormula.curves(), one line per load and camber."""
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.5))
+    for (fz, g), grp in curves.groupby(["Fz", "gamma"]):
+        label = f"Fz {fz:.0f} N, camber {np.degrees(g):.0f} deg"
+        lat, lon = grp[grp.sweep == "alpha"], grp[grp.sweep == "kappa"]
+        axes[0].plot(np.degrees(lat.slip), lat.Fy, label=label)
+        axes[1].plot(np.degrees(lat.slip), lat.Mz, label=label)
+        axes[2].plot(lon.slip, lon.Fx, label=label)
+    for ax, (xl, yl) in zip(axes, (("alpha [deg]", "Fy [N]"), ("alpha [deg]", "Mz [N m]"), ("kappa [-]", "Fx [N]"))):
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return fig

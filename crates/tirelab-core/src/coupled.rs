@@ -137,7 +137,15 @@ impl CoupledModel {
             MechanicsConfig::Brush { params } => Mechanics::Brush(Box::new(BrushModel::new(params)?)),
         };
         let p_gauge0 = thermal.inner_air_gauge_pressure();
-        Ok(Self { thermal, mechanics, grip: cfg.grip, grip_layer: cfg.grip_layer, coupled: cfg.coupled, p_gauge0, last: [0.0; 14] })
+        // The record at t0: no load yet, the initial tread temperature, grip and pressure.
+        let mut last = [0.0; 14];
+        last[8] = thermal.contact_temperature(cfg.grip_layer);
+        last[7] = match (&cfg.grip, cfg.coupled) {
+            (Some(g), true) => g.factor(last[8], 0.0),
+            _ => 1.0,
+        };
+        last[9] = p_gauge0;
+        Ok(Self { thermal, mechanics, grip: cfg.grip, grip_layer: cfg.grip_layer, coupled: cfg.coupled, p_gauge0, last })
     }
 
     pub fn thermal(&self) -> &ThermalModel {
@@ -148,11 +156,10 @@ impl CoupledModel {
     /// are ignored and replaced), then the thermal model.
     pub fn step(&mut self, k: &Sample) -> Result<(), StepError> {
         let dt = self.thermal.dt();
-        let (p_gauge, t_grip) = if self.coupled {
-            (self.thermal.inner_air_gauge_pressure(), self.thermal.contact_temperature(self.grip_layer))
-        } else {
-            (self.p_gauge0, f64::NAN)
-        };
+        // Uncoupled, the mechanics keep the cold pressure and full grip; the
+        // tread temperature under the patch is still reported.
+        let t_grip = self.thermal.contact_temperature(self.grip_layer);
+        let p_gauge = if self.coupled { self.thermal.inner_air_gauge_pressure() } else { self.p_gauge0 };
         let slide_speed = k.vx.abs() * (k.slip_ratio.powi(2) + k.slip_angle.tan().powi(2)).sqrt();
         let grip = match (&self.grip, self.coupled) {
             (Some(g), true) => g.factor(t_grip, slide_speed),
