@@ -111,6 +111,17 @@ class MagicFormula:
             df.insert(len(df.columns), f"{name}_in", a)
         return df
 
+    def forces(self, *, fz, kappa=0.0, alpha=0.0, gamma=0.0, vx=None, pressure=None, limits: bool = True,
+               alpha_star: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fx, Fy, Mz only, without checks or reports: the fast path for loops
+        and sweeps over contiguous float64 arrays of one length (as `evaluate`
+        otherwise)."""
+        vx = self.tir["LONGVL"] if vx is None else vx
+        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
+                                       (fz, kappa, alpha, gamma, vx, 0.0 if pressure is None else pressure)))
+        return self._core.forces(*(np.ascontiguousarray(a.ravel()) for a in arrays), limits=limits,
+                                 alpha_star=alpha_star)
+
     def curves(self, loads=None, cambers=(0.0,), alpha=None, kappa=None, vx=None) -> pd.DataFrame:
         """Pure-slip characteristics in long form: Fy, Mz against alpha and Fx
         against kappa, at each load and camber."""

@@ -8,6 +8,7 @@ pub mod config;
 pub mod convection;
 pub mod coupled;
 pub mod exposure;
+pub mod fastmath;
 pub mod material;
 pub mod mf;
 pub mod patch;

@@ -17,32 +17,41 @@ use std::f64::consts::PI;
 
 use serde::Deserialize;
 
+use crate::fastmath::FastMath;
 use crate::ConfigError;
 
 const EPS: f64 = 1e-6; // Pacejka (4.E6a): keeps divisions away from zero
 
 /// MATLAB's sign: 0 at 0.
+#[inline(always)]
 fn sgn(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
 }
 
 /// Sign that is 1 at 0 (for the epsilon guards of the book).
+#[inline(always)]
 fn sgn1(x: f64) -> f64 {
     if x < 0.0 { -1.0 } else { 1.0 }
 }
 
+/// cos(atan(x)), without the two transcendental calls.
+#[inline(always)]
+fn cos_atan(x: f64) -> f64 {
+    1.0 / (1.0 + x * x).sqrt()
+}
+
 /// The Magic Formula sine with shape C, stiffness factor B and curvature E.
-#[inline]
+#[inline(always)]
 fn magic(b: f64, c: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
-    (c * (bx - e * (bx - bx.atan())).atan()).sin()
+    (c * (bx - e * (bx - bx.fast_atan())).fast_atan()).fast_sin()
 }
 
 /// The cosine form used for the weighting functions and the trail.
-#[inline]
+#[inline(always)]
 fn magic_cos(b: f64, c: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
-    (c * (bx - e * (bx - bx.atan())).atan()).cos()
+    (c * (bx - e * (bx - bx.fast_atan())).fast_atan()).fast_cos()
 }
 
 macro_rules! parameters {
@@ -194,34 +203,87 @@ impl MfOutput {
     }
 }
 
+/// A batch of N values, one per lane. The force equations are written as
+/// stages of lane-wise loops (`lanes`) that the compiler vectorizes; N = 1 is
+/// the scalar evaluation, so both paths are one piece of code.
+type Lanes<const N: usize> = [f64; N];
+
+/// `lanes!(|i| expr)`: the lanes of `expr` for i in 0..N, as a plain loop in
+/// place (a closure call would not be inlined, and the loop not vectorized).
+macro_rules! lanes {
+    (|$i:ident| $e:expr) => {{
+        let mut out = [0.0; N];
+        for $i in 0..N {
+            out[$i] = $e;
+        }
+        out
+    }};
+}
+
+/// The equivalent slip angle atan(sqrt(tan^2 a + k2)) sgn(a) of (A54, A55).
+#[inline(always)]
+fn equivalent(a: f64, k2: f64) -> f64 {
+    (a.fast_tan().powi(2) + k2).sqrt().fast_atan() * sgn(a)
+}
+
+/// N operating points, as `MfInput` lane by lane.
+struct Inputs<const N: usize> {
+    fz: Lanes<N>,
+    kappa: Lanes<N>,
+    alpha: Lanes<N>,
+    gamma: Lanes<N>,
+    vx: Lanes<N>,
+    pressure: Lanes<N>,
+}
+
+impl From<&MfInput> for Inputs<1> {
+    fn from(u: &MfInput) -> Self {
+        Self { fz: [u.fz], kappa: [u.kappa], alpha: [u.alpha], gamma: [u.gamma], vx: [u.vx], pressure: [u.pressure] }
+    }
+}
+
 /// Inputs after the limit checks, with what the equations need of them.
-struct Point {
-    fz: f64,
+struct Point<const N: usize> {
+    fz: Lanes<N>,
     /// Fz with the FZMIN floor (aligning moment, loaded radius).
-    fz_floor: f64,
-    fz_user: f64,
-    kappa: f64,
-    kappa_user: f64,
-    gamma: f64,
-    vx: f64,
-    p: f64,
-    dfz: f64,
-    dpi: f64,
-    alpha_s: f64,
-    gamma_s: f64,
-    cos_alpha_prime: f64,
+    fz_floor: Lanes<N>,
+    fz_user: Lanes<N>,
+    kappa: Lanes<N>,
+    kappa_user: Lanes<N>,
+    gamma: Lanes<N>,
+    vx: Lanes<N>,
+    p: Lanes<N>,
+    dfz: Lanes<N>,
+    dpi: Lanes<N>,
+    alpha_s: Lanes<N>,
+    gamma_s: Lanes<N>,
+    cos_alpha_prime: Lanes<N>,
     /// 1 above VXLOW; the smooth low-speed reduction below.
-    smooth: f64,
+    smooth: Lanes<N>,
+    clamped: [u32; N],
+}
+
+/// What the combined-slip part of an evaluation gives.
+struct Combined<const N: usize> {
+    fx: Lanes<N>,
+    fy: Lanes<N>,
+    mz: Lanes<N>,
+    trail: Lanes<N>,
+    mzr: Lanes<N>,
+    mux: Lanes<N>,
+    muy: Lanes<N>,
+    kya: Lanes<N>,
+    kxk: Lanes<N>,
 }
 
 /// Pure-slip lateral quantities reused by the combined forces and Mz.
-struct Lateral {
-    fy0: f64,
-    muy: f64,
-    kya: f64,
-    shy: f64,
-    svy: f64,
-    by: f64,
+struct Lateral<const N: usize> {
+    fy0: Lanes<N>,
+    muy: Lanes<N>,
+    kya: Lanes<N>,
+    shy: Lanes<N>,
+    svy: Lanes<N>,
+    by: Lanes<N>,
     cy: f64,
 }
 
@@ -294,163 +356,187 @@ impl MagicFormula {
         &mut self.p
     }
 
-    fn point(&self, u: &MfInput, mode: Mode, clamped: &mut u32) -> Point {
+    #[inline(always)]
+    fn point<const N: usize>(&self, u: &Inputs<N>, mode: Mode) -> Point<N> {
         let p = &self.p;
-        let fz_user = u.fz.max(0.0);
-        let mut fz = fz_user;
-        let (mut kappa, mut alpha, mut gamma) = (u.kappa, u.alpha, u.gamma);
-        let mut pressure = if u.pressure > 0.0 { u.pressure } else { p.inflpres };
-        let vx = u.vx;
-        let mut smooth = 1.0;
-        let mut fz_floor = fz;
-        if mode.limits {
-            if vx.abs() <= p.vxlow {
-                *clamped |= limit::LOW_SPEED;
-                smooth = 1.0 - 0.5 * (1.0 + (PI * vx / p.vxlow).cos());
-                kappa *= (vx / p.vxlow).abs();
-            }
-            let speed_sum = vx.abs() + (alpha.tan() * vx).abs();
-            if speed_sum < p.vxlow {
-                alpha *= speed_sum / p.vxlow;
-            }
-            let clamp = |x: &mut f64, lo: f64, hi: f64, bit: u32| -> u32 {
-                if *x < lo || *x > hi {
-                    *x = x.clamp(lo, hi);
-                    bit
-                } else {
-                    0
-                }
-            };
-            *clamped |= clamp(&mut alpha, p.alpmin, p.alpmax, limit::ALPHA)
-                | clamp(&mut gamma, p.cammin, p.cammax, limit::GAMMA)
-                | clamp(&mut pressure, p.presmin, p.presmax, limit::PRESSURE)
-                | clamp(&mut kappa, p.kpumin, p.kpumax, limit::KAPPA);
-            if fz > p.fzmax || (fz > 0.0 && fz < p.fzmin) {
-                *clamped |= limit::FZ;
-            }
-            fz = fz.min(p.fzmax);
-            fz_floor = fz.max(p.fzmin);
-        }
-        let (alpha_s, gamma_s) =
-            if mode.alpha_star { (alpha.tan() * sgn(vx), gamma.sin()) } else { (alpha, gamma) };
-        let vsy = alpha.tan() * vx.abs();
-        let vc = (vx * vx + vsy * vsy).sqrt();
-        let cos_alpha_prime = vx / (vc + EPS * sgn1(vc));
+        let fz_user: Lanes<N> = lanes!(|i| u.fz[i].max(0.0));
+        let pressure0: Lanes<N> = lanes!(|i| if u.pressure[i] > 0.0 { u.pressure[i] } else { p.inflpres });
+        let (fz, fz_floor, kappa, alpha, gamma, pressure, smooth, clamped) = if mode.limits {
+            let low = |i: usize| u.vx[i].abs() <= p.vxlow;
+            let smooth: Lanes<N> = lanes!(|i| if low(i) { 1.0 - 0.5 * (1.0 + (PI * u.vx[i] / p.vxlow).fast_cos()) } else { 1.0 });
+            let kappa: Lanes<N> = lanes!(|i| if low(i) { u.kappa[i] * (u.vx[i] / p.vxlow).abs() } else { u.kappa[i] });
+            let alpha: Lanes<N> = lanes!(|i| {
+                let speed_sum = u.vx[i].abs() + (u.alpha[i].fast_tan() * u.vx[i]).abs();
+                if speed_sum < p.vxlow { u.alpha[i] * speed_sum / p.vxlow } else { u.alpha[i] }
+            });
+            let outside = |x: f64, lo: f64, hi: f64, bit: u32| if x < lo || x > hi { bit } else { 0 };
+            let mut clamped = [0u32; N];
+            clamped.iter_mut().enumerate().for_each(|(i, c)| *c = {
+                let f = fz_user[i];
+                (if low(i) { limit::LOW_SPEED } else { 0 })
+                    | outside(alpha[i], p.alpmin, p.alpmax, limit::ALPHA)
+                    | outside(u.gamma[i], p.cammin, p.cammax, limit::GAMMA)
+                    | outside(pressure0[i], p.presmin, p.presmax, limit::PRESSURE)
+                    | outside(kappa[i], p.kpumin, p.kpumax, limit::KAPPA)
+                    | if f > p.fzmax || (f > 0.0 && f < p.fzmin) { limit::FZ } else { 0 }
+            });
+            let fz: Lanes<N> = lanes!(|i| fz_user[i].min(p.fzmax));
+            (
+                fz,
+                lanes!(|i| fz[i].max(p.fzmin)),
+                lanes!(|i| kappa[i].clamp(p.kpumin, p.kpumax)),
+                lanes!(|i| alpha[i].clamp(p.alpmin, p.alpmax)),
+                lanes!(|i| u.gamma[i].clamp(p.cammin, p.cammax)),
+                lanes!(|i| pressure0[i].clamp(p.presmin, p.presmax)),
+                smooth,
+                clamped,
+            )
+        } else {
+            (fz_user, fz_user, u.kappa, u.alpha, u.gamma, pressure0, [1.0; N], [0; N])
+        };
+        let tan_alpha: Lanes<N> = lanes!(|i| alpha[i].fast_tan());
+        let (alpha_s, gamma_s) = if mode.alpha_star {
+            (lanes!(|i| tan_alpha[i] * sgn(u.vx[i])), lanes!(|i| gamma[i].fast_sin()))
+        } else {
+            (alpha, gamma)
+        };
+        let cos_alpha_prime: Lanes<N> = lanes!(|i| {
+            let (vx, vsy) = (u.vx[i], tan_alpha[i] * u.vx[i].abs());
+            let vc = (vx * vx + vsy * vsy).sqrt();
+            vx / (vc + EPS * sgn1(vc))
+        });
         Point {
+            dfz: lanes!(|i| (fz[i] - self.fz0_prime) / self.fz0_prime),
+            dpi: lanes!(|i| (pressure[i] - p.nompres) / p.nompres),
             fz,
             fz_floor,
             fz_user,
             kappa,
             kappa_user: u.kappa,
             gamma,
-            vx,
+            vx: u.vx,
             p: pressure,
-            dfz: (fz - self.fz0_prime) / self.fz0_prime,
-            dpi: (pressure - p.nompres) / p.nompres,
             alpha_s,
             gamma_s,
             cos_alpha_prime,
             smooth,
+            clamped,
         }
     }
 
     /// Pure longitudinal slip: Fx0, mu_x and the slip stiffness (4.E9-E18).
-    fn fx0(&self, x: &Point, mode: Mode) -> (f64, f64, f64) {
+    #[inline(always)]
+    fn fx0<const N: usize>(&self, x: &Point<N>, mode: Mode) -> (Lanes<N>, Lanes<N>, Lanes<N>) {
         let p = &self.p;
-        let (dfz, dpi) = (x.dfz, x.dpi);
         let cx = p.pcx1 * p.lcx;
-        let mux = if x.fz == 0.0 {
-            0.0
-        } else {
-            (p.pdx1 + p.pdx2 * dfz) * (1.0 + p.ppx3 * dpi + p.ppx4 * dpi * dpi) * (1.0 - p.pdx3 * x.gamma * x.gamma) * p.lmux
-        };
-        let dx = mux * x.fz;
-        let kxk = x.fz * (p.pkx1 + p.pkx2 * dfz) * (p.pkx3 * dfz).exp() * (1.0 + p.ppx1 * dpi + p.ppx2 * dpi * dpi) * p.lkx;
-        let bx = kxk / (cx * dx + EPS * sgn1(dx));
-        let shx = (p.phx1 + p.phx2 * dfz) * p.lhx * x.smooth;
-        let svx = x.fz * (p.pvx1 + p.pvx2 * dfz) * p.lvx * p.lmux * x.smooth;
-        let kx = x.kappa + shx;
-        let mut ex = (p.pex1 + p.pex2 * dfz + p.pex3 * dfz * dfz) * (1.0 - p.pex4 * sgn(kx)) * p.lex;
-        if mode.limits {
-            ex = ex.min(1.0);
-        }
-        let mut fx0 = dx * magic(bx, cx, ex, kx) + svx;
-        if x.vx < 0.0 {
-            fx0 = -fx0;
-        }
+        let mux: Lanes<N> = lanes!(|i| {
+            let (dfz, dpi, g) = (x.dfz[i], x.dpi[i], x.gamma[i]);
+            let mu = (p.pdx1 + p.pdx2 * dfz) * (1.0 + p.ppx3 * dpi + p.ppx4 * dpi * dpi) * (1.0 - p.pdx3 * g * g) * p.lmux;
+            if x.fz[i] == 0.0 { 0.0 } else { mu }
+        });
+        let kxk: Lanes<N> = lanes!(|i| {
+            let (dfz, dpi) = (x.dfz[i], x.dpi[i]);
+            x.fz[i] * (p.pkx1 + p.pkx2 * dfz) * (p.pkx3 * dfz).fast_exp() * (1.0 + p.ppx1 * dpi + p.ppx2 * dpi * dpi) * p.lkx
+        });
+        let fx0: Lanes<N> = lanes!(|i| {
+            let dfz = x.dfz[i];
+            let dx = mux[i] * x.fz[i];
+            let bx = kxk[i] / (cx * dx + EPS * sgn1(dx));
+            let kx = x.kappa[i] + (p.phx1 + p.phx2 * dfz) * p.lhx * x.smooth[i];
+            let svx = x.fz[i] * (p.pvx1 + p.pvx2 * dfz) * p.lvx * p.lmux * x.smooth[i];
+            let ex = (p.pex1 + p.pex2 * dfz + p.pex3 * dfz * dfz) * (1.0 - p.pex4 * sgn(kx)) * p.lex;
+            let ex = if mode.limits { ex.min(1.0) } else { ex };
+            let f = dx * magic(bx, cx, ex, kx) + svx;
+            if x.vx[i] < 0.0 { -f } else { f }
+        });
         (fx0, mux, kxk)
     }
 
     /// Pure side slip (4.E19-E30), at the camber `gamma_s` given.
-    fn fy0(&self, x: &Point, gamma_s: f64, mode: Mode) -> Lateral {
+    #[inline(always)]
+    fn fy0<const N: usize>(&self, x: &Point<N>, gamma_s: &Lanes<N>, mode: Mode) -> Lateral<N> {
         let p = &self.p;
-        let (dfz, dpi, fz) = (x.dfz, x.dpi, x.fz);
         let f0 = self.fz0_prime;
-        let kya = p.pky1 * f0 * (1.0 + p.ppy1 * dpi) * (1.0 - p.pky3 * gamma_s.abs())
-            * (p.pky4 * ((fz / f0) / ((p.pky2 + p.pky5 * gamma_s * gamma_s) * (1.0 + p.ppy2 * dpi))).atan()).sin()
-            * p.lky;
-        let kyg0 = fz * (p.pky6 + p.pky7 * dfz) * (1.0 + p.ppy5 * dpi) * p.lkyc;
-        let muy = if fz == 0.0 {
-            0.0
-        } else {
-            (p.pdy1 + p.pdy2 * dfz) * (1.0 + p.ppy3 * dpi + p.ppy4 * dpi * dpi) * (1.0 - p.pdy3 * gamma_s * gamma_s) * p.lmuy
-        };
-        let dy = muy * fz;
+        let kya: Lanes<N> = lanes!(|i| {
+            let (dpi, g) = (x.dpi[i], gamma_s[i]);
+            p.pky1 * f0 * (1.0 + p.ppy1 * dpi) * (1.0 - p.pky3 * g.abs())
+                * (p.pky4 * ((x.fz[i] / f0) / ((p.pky2 + p.pky5 * g * g) * (1.0 + p.ppy2 * dpi))).fast_atan()).fast_sin()
+                * p.lky
+        });
+        let kyg0: Lanes<N> = lanes!(|i| x.fz[i] * (p.pky6 + p.pky7 * x.dfz[i]) * (1.0 + p.ppy5 * x.dpi[i]) * p.lkyc);
+        let muy: Lanes<N> = lanes!(|i| {
+            let (dfz, dpi, g) = (x.dfz[i], x.dpi[i], gamma_s[i]);
+            let mu = (p.pdy1 + p.pdy2 * dfz) * (1.0 + p.ppy3 * dpi + p.ppy4 * dpi * dpi) * (1.0 - p.pdy3 * g * g) * p.lmuy;
+            if x.fz[i] == 0.0 { 0.0 } else { mu }
+        });
         let cy = p.pcy1 * p.lcy;
-        let by = kya / (cy * dy + EPS * sgn1(dy));
-        let shy_load = (p.phy1 + p.phy2 * dfz) * p.lhy;
-        let svy_load = fz * (p.pvy1 + p.pvy2 * dfz) * p.lvy * p.lmuy;
+        let by: Lanes<N> = lanes!(|i| {
+            let dy = muy[i] * x.fz[i];
+            kya[i] / (cy * dy + EPS * sgn1(dy))
+        });
+        let shy_load = |i: usize| (p.phy1 + p.phy2 * x.dfz[i]) * p.lhy;
+        let svy_load = |i: usize| x.fz[i] * (p.pvy1 + p.pvy2 * x.dfz[i]) * p.lvy * p.lmuy;
         let (shy, svy, fy0) = if p.pcyg1 != 0.0 {
             // Motorcycle form: camber enters through its own Magic Formula term
             // whose slope at zero is the camber stiffness Kyg0.
             let cg = p.pcyg1;
-            let bg = kyg0 / (cg * dy + EPS * sgn1(dy));
-            let eg = (p.peyg1 + p.peyg2 * dfz).min(1.0);
-            let shy = shy_load * x.smooth;
-            let svy = svy_load * x.smooth;
-            let ay = x.alpha_s + shy;
-            let ey = self.ey(dfz, 0.0, ay, mode);
-            let bga = bg * gamma_s;
-            let arg = cy * (by * ay - ey * (by * ay - (by * ay).atan())).atan() + cg * (bga - eg * (bga - bga.atan())).atan();
-            (shy, svy, dy * arg.sin() + svy)
+            let shy: Lanes<N> = lanes!(|i| shy_load(i) * x.smooth[i]);
+            let svy: Lanes<N> = lanes!(|i| svy_load(i) * x.smooth[i]);
+            let fy0: Lanes<N> = lanes!(|i| {
+                let dy = muy[i] * x.fz[i];
+                let bg = kyg0[i] / (cg * dy + EPS * sgn1(dy));
+                let eg = (p.peyg1 + p.peyg2 * x.dfz[i]).min(1.0);
+                let ay = x.alpha_s[i] + shy[i];
+                let ey = self.ey(x.dfz[i], 0.0, ay, mode);
+                let (bya, bga) = (by[i] * ay, bg * gamma_s[i]);
+                let arg = cy * (bya - ey * (bya - bya.fast_atan())).fast_atan() + cg * (bga - eg * (bga - bga.fast_atan())).fast_atan();
+                dy * arg.fast_sin() + svy[i]
+            });
+            (shy, svy, fy0)
         } else {
-            let svyg = fz * (p.pvy3 + p.pvy4 * dfz) * gamma_s * p.lkyc * p.lmuy;
-            let shy = (shy_load + (kyg0 * gamma_s - svyg) / (kya + EPS * sgn1(kya))) * x.smooth;
-            let svy = (svy_load + svyg) * x.smooth;
-            let ay = x.alpha_s + shy;
-            let ey = self.ey(dfz, gamma_s, ay, mode);
-            (shy, svy, dy * magic(by, cy, ey, ay) + svy)
+            let svyg = |i: usize| x.fz[i] * (p.pvy3 + p.pvy4 * x.dfz[i]) * gamma_s[i] * p.lkyc * p.lmuy;
+            let shy: Lanes<N> = lanes!(|i| (shy_load(i) + (kyg0[i] * gamma_s[i] - svyg(i)) / (kya[i] + EPS * sgn1(kya[i]))) * x.smooth[i]);
+            let svy: Lanes<N> = lanes!(|i| (svy_load(i) + svyg(i)) * x.smooth[i]);
+            let fy0: Lanes<N> = lanes!(|i| {
+                let ay = x.alpha_s[i] + shy[i];
+                let ey = self.ey(x.dfz[i], gamma_s[i], ay, mode);
+                muy[i] * x.fz[i] * magic(by[i], cy, ey, ay) + svy[i]
+            });
+            (shy, svy, fy0)
         };
-        let fy0 = if mode.alpha_star && x.vx < 0.0 { -fy0 } else { fy0 };
+        let fy0: Lanes<N> = lanes!(|i| if mode.alpha_star && x.vx[i] < 0.0 { -fy0[i] } else { fy0[i] });
         Lateral { fy0, muy, kya, shy, svy, by, cy }
     }
 
+    #[inline(always)]
     fn ey(&self, dfz: f64, gamma_s: f64, ay: f64, mode: Mode) -> f64 {
         let p = &self.p;
         let ey = (p.pey1 + p.pey2 * dfz) * (1.0 + p.pey5 * gamma_s * gamma_s - (p.pey3 + p.pey4 * gamma_s) * sgn1(ay)) * p.ley;
         if mode.limits { ey.min(1.0) } else { ey }
     }
 
-    /// Weighting of Fy by longitudinal slip, and the kappa-induced side force (4.E58-E67).
-    fn gyk(&self, x: &Point, mode: Mode) -> f64 {
+    /// Weighting of Fy by longitudinal slip (4.E59-E65).
+    #[inline(always)]
+    fn gyk<const N: usize>(&self, x: &Point<N>, mode: Mode) -> Lanes<N> {
         let p = &self.p;
-        let mut eyk = p.rey1 + p.rey2 * x.dfz;
-        if mode.limits {
-            eyk = eyk.min(1.0);
-        }
-        let byk = (p.rby1 + p.rby4 * x.gamma_s * x.gamma_s) * (p.rby2 * (x.alpha_s - p.rby3)).atan().cos() * p.lyka;
-        let shyk = p.rhy1 + p.rhy2 * x.dfz;
-        magic_cos(byk, p.rcy1, eyk, x.kappa + shyk) / magic_cos(byk, p.rcy1, eyk, shyk)
+        lanes!(|i| {
+            let eyk = p.rey1 + p.rey2 * x.dfz[i];
+            let eyk = if mode.limits { eyk.min(1.0) } else { eyk };
+            let gs = x.gamma_s[i];
+            let byk = (p.rby1 + p.rby4 * gs * gs) * cos_atan(p.rby2 * (x.alpha_s[i] - p.rby3)) * p.lyka;
+            let shyk = p.rhy1 + p.rhy2 * x.dfz[i];
+            magic_cos(byk, p.rcy1, eyk, x.kappa[i] + shyk) / magic_cos(byk, p.rcy1, eyk, shyk)
+        })
     }
 
     /// Effective rolling radius and wheel speed: for a given omega, or solved
     /// with the slip (kappa Vx + Vx = Re omega) when omega is 0.
-    fn rolling(&self, x: &Point, omega_in: f64) -> (f64, f64, f64) {
+    fn rolling(&self, x: &Point<1>, omega_in: f64) -> (f64, f64, f64) {
         let p = &self.p;
         let (r0, v0) = (p.unloaded_radius, p.longvl);
-        let cz = p.vertical_stiffness * (1.0 + p.pfz1 * x.dpi);
-        let fzr = x.fz_user / p.fnomin;
-        let deflection = (p.fnomin / cz) * (p.dreff * (p.breff * fzr).atan() + p.freff * fzr);
+        let cz = p.vertical_stiffness * (1.0 + p.pfz1 * x.dpi[0]);
+        let fzr = x.fz_user[0] / p.fnomin;
+        let deflection = (p.fnomin / cz) * (p.dreff * (p.breff * fzr).fast_atan() + p.freff * fzr);
         let r_omega = |w: f64| r0 * (p.q_re0 + p.q_v1 * (w * r0 / v0).powi(2));
         if omega_in != 0.0 {
             let ro = r_omega(omega_in);
@@ -461,7 +547,7 @@ impl MagicFormula {
         let mut ro = r0;
         for _ in 0..100 {
             let old = re;
-            omega = (x.kappa_user * x.vx + x.vx) / re;
+            omega = (x.kappa_user[0] * x.vx[0] + x.vx[0]) / re;
             ro = r_omega(omega);
             re = ro - deflection;
             if (re - old).abs() <= 1e-9 {
@@ -472,9 +558,9 @@ impl MagicFormula {
     }
 
     /// Vertical force of MF 6.2 at loaded radius `rl` (Besselink 2010 eq. 4-6 with camber terms).
-    fn fz62(&self, x: &Point, omega: f64, r_omega: f64, rl: f64, fx: f64, fy: f64) -> (f64, f64) {
+    fn fz62(&self, x: &Point<1>, omega: f64, r_omega: f64, rl: f64, fx: f64, fy: f64) -> (f64, f64) {
         let p = &self.p;
-        let (r0, f0, g) = (p.unloaded_radius, p.fnomin, x.gamma);
+        let (r0, f0, g) = (p.unloaded_radius, p.fnomin, x.gamma[0]);
         let ratio = rl / r_omega;
         let sfyg = (p.q_fys1 + p.q_fys2 * ratio + p.q_fys3 * ratio * ratio) * g;
         let rho_fr = (r_omega - rl).max(0.0);
@@ -482,7 +568,7 @@ impl MagicFormula {
         let rho_g = if g == 0.0 {
             0.0
         } else {
-            ((p.q_cam1 * rl + p.q_cam2 * rl * rl) * g).powi(2) * (rtw / 8.0) * g.tan().abs()
+            ((p.q_cam1 * rl + p.q_cam2 * rl * rl) * g).powi(2) * (rtw / 8.0) * g.fast_tan().abs()
                 / ((p.q_cam1 * r_omega + p.q_cam2 * r_omega * r_omega) * g).powi(2)
                 - p.q_cam3 * rho_fr * g.abs()
         };
@@ -490,18 +576,18 @@ impl MagicFormula {
         let fcorr = (1.0 + p.q_v2 * (r0 / p.longvl) * omega.abs()
             - (p.q_fcx * fx / f0).powi(2)
             - ((rho / r0).powf(p.q_fcy2) * p.q_fcy * (fy - sfyg) / f0).powi(2))
-            * (1.0 + p.pfz1 * x.dpi);
+            * (1.0 + p.pfz1 * x.dpi[0]);
         (fcorr * (self.q_fz1 * rho / r0 + p.q_fz2 * (rho / r0).powi(2)) * f0, rho)
     }
 
     /// Deflection and loaded radius: MF 6.1 closed form, MF 6.2 solved for Rl.
-    fn deflection(&self, x: &Point, omega: f64, r_omega: f64, fx: f64, fy: f64) -> (f64, f64) {
+    fn deflection(&self, x: &Point<1>, omega: f64, r_omega: f64, fx: f64, fy: f64) -> (f64, f64) {
         let p = &self.p;
         let r0 = p.unloaded_radius;
         if p.fittyp as i64 == 62 {
             // Fz(Rl) falls as Rl rises: bracket the root between Romega (no
             // deflection) and half the radius, then Illinois regula falsi to 1e-9 FNOMIN.
-            let f = |rl: f64| self.fz62(x, omega, r_omega, rl, fx, fy).0 - x.fz_user;
+            let f = |rl: f64| self.fz62(x, omega, r_omega, rl, fx, fy).0 - x.fz_user[0];
             let (mut lo, mut hi) = (0.5 * r_omega, r_omega);
             let (mut f_lo, mut f_hi) = (f(lo), f(hi));
             let mut x1 = if f_lo <= 0.0 { lo } else if f_hi >= 0.0 { hi } else { 0.5 * (lo + hi) };
@@ -532,11 +618,11 @@ impl MagicFormula {
                 }
             }
             let rho = self.fz62(x, omega, r_omega, x1, fx, fy).1;
-            (if x.fz == 0.0 { 1e-6 } else { rho }, x1)
+            (if x.fz[0] == 0.0 { 1e-6 } else { rho }, x1)
         } else {
-            let fz = x.fz_floor;
+            let fz = x.fz_floor[0];
             let ext = (1.0 + p.q_v2 * (r0 / p.longvl) * omega.abs() - (p.q_fcx * fx / p.fnomin).powi(2) - (p.q_fcy * fy / p.fnomin).powi(2))
-                * (1.0 + p.pfz1 * x.dpi)
+                * (1.0 + p.pfz1 * x.dpi[0])
                 * p.fnomin;
             let c = -fz / ext;
             let (a, b) = (p.q_fz2, self.q_fz1);
@@ -563,85 +649,161 @@ impl MagicFormula {
         (y, p.unloaded_radius - b + z)
     }
 
+    /// Combined-slip forces and aligning moment (4.E50-E78): the part of an
+    /// evaluation that simulation loops need at every step.
+    #[inline(always)]
+    fn combined<const N: usize>(&self, x: &Point<N>, mode: Mode) -> Combined<N> {
+        let p = &self.p;
+        let r0 = p.unloaded_radius;
+        let (fx0, mux, kxk) = self.fx0(x, mode);
+        let lat = self.fy0(x, &x.gamma_s, mode);
+        let limit1 = |v: f64| if mode.limits { v.min(1.0) } else { v };
+
+        // Combined slip (4.E50-E67).
+        let fx: Lanes<N> = lanes!(|i| {
+            let exa = limit1(p.rex1 + p.rex2 * x.dfz[i]);
+            let gs = x.gamma_s[i];
+            let bxa = (p.rbx1 + p.rbx3 * gs * gs) * cos_atan(p.rbx2 * x.kappa[i]) * p.lxal;
+            magic_cos(bxa, p.rcx1, exa, x.alpha_s[i] + p.rhx1) / magic_cos(bxa, p.rcx1, exa, p.rhx1) * fx0[i]
+        });
+        let gyk = self.gyk(x, mode);
+        let fy: Lanes<N> = lanes!(|i| {
+            let dvyk = lat.muy[i] * x.fz[i] * (p.rvy1 + p.rvy2 * x.dfz[i] + p.rvy3 * x.gamma_s[i]) * cos_atan(p.rvy4 * x.alpha_s[i]);
+            let svyk = dvyk * (p.rvy5 * (p.rvy6 * x.kappa[i]).fast_atan()).fast_sin() * p.lvyka * x.smooth[i];
+            gyk[i] * lat.fy0[i] + svyk
+        });
+
+        // Aligning moment (4.E31-E49, 4.E71-E78).
+        let kya_p: Lanes<N> = lanes!(|i| lat.kya[i] + EPS * sgn1(lat.kya[i]));
+        let k_ratio2: Lanes<N> = lanes!(|i| (kxk[i] / kya_p[i]).powi(2) * x.kappa[i] * x.kappa[i]);
+        // The equivalent slip angles of the residual torque and the trail (A54, A55).
+        let ar_eq: Lanes<N> = lanes!(|i| equivalent(x.alpha_s[i] + lat.shy[i] + lat.svy[i] / kya_p[i], k_ratio2[i]));
+        let sht = |i: usize| p.qhz1 + p.qhz2 * x.dfz[i] + (p.qhz3 + p.qhz4 * x.dfz[i]) * x.gamma_s[i];
+        let at_eq: Lanes<N> = lanes!(|i| equivalent(x.alpha_s[i] + sht(i), k_ratio2[i]));
+        let fzm: Lanes<N> = lanes!(|i| if mode.limits { if x.fz[i] <= 0.0 { 0.0 } else { x.fz_floor[i] } } else { x.fz[i] });
+        let ct = p.qcz1;
+        let bt: Lanes<N> = lanes!(|i| {
+            let (g, dfz) = (x.gamma[i], x.dfz[i]);
+            (p.qbz1 + p.qbz2 * dfz + p.qbz3 * dfz * dfz) * (1.0 + p.qbz4 * g + p.qbz5 * g.abs()) * p.lky / p.lmuy
+        });
+        let trail: Lanes<N> = lanes!(|i| {
+            let (g, gs, dfz, dpi) = (x.gamma[i], x.gamma_s[i], x.dfz[i], x.dpi[i]);
+            let dt = (p.qdz1 + p.qdz2 * dfz) * (1.0 - p.ppz1 * dpi) * (1.0 + p.qdz3 * g + p.qdz4 * g * g) * fzm[i] * (r0 / self.fz0_prime) * p.ltr;
+            let alphat = x.alpha_s[i] + sht(i);
+            let et = limit1((p.qez1 + p.qez2 * dfz + p.qez3 * dfz * dfz) * (1.0 + (p.qez4 + p.qez5 * gs) * (2.0 / PI) * (bt[i] * ct * alphat).fast_atan()));
+            dt * magic_cos(bt[i], ct, et, at_eq[i]) * x.cos_alpha_prime[i] * p.lfzo * x.smooth[i]
+        });
+        let mzr: Lanes<N> = lanes!(|i| {
+            let (gs, dfz, dpi) = (x.gamma_s[i], x.dfz[i], x.dpi[i]);
+            let dr = fzm[i] * r0
+                * ((p.qdz6 + p.qdz7 * dfz) * p.lres + ((p.qdz8 + p.qdz9 * dfz) * (1.0 + p.ppz2 * dpi) + (p.qdz10 + p.qdz11 * dfz) * gs.abs()) * gs * p.lkzc)
+                * p.lmuy
+                * sgn(x.vx[i])
+                * x.alpha_s[i].fast_cos();
+            let br = p.qbz9 * p.lky / p.lmuy + p.qbz10 * lat.by[i] * lat.cy;
+            dr * cos_atan(br * ar_eq[i]) * x.smooth[i]
+        });
+        // Fy' of (4.E74): the side force at zero camber, weighted by Gyk.
+        let flat = self.fy0(x, &[0.0; N], mode).fy0;
+        let mz: Lanes<N> = lanes!(|i| {
+            let s = r0 * (p.ssz1 + p.ssz2 * fy[i] / p.fnomin + (p.ssz3 + p.ssz4 * x.dfz[i]) * x.gamma[i]) * p.ls;
+            -trail[i] * gyk[i] * flat[i] + mzr[i] + s * fx[i]
+        });
+        Combined { fx, fy, mz, trail, mzr, mux, muy: lat.muy, kya: lat.kya, kxk }
+    }
+
+    /// Fx, Fy and Mz only (no radii, patch or rolling resistance): the fast path.
+    pub fn forces(&self, u: &MfInput, mode: Mode) -> (f64, f64, f64) {
+        let c = self.combined(&self.point(&Inputs::from(u), mode), mode);
+        (c.fx[0], c.fy[0], c.mz[0])
+    }
+
+    /// Fx, Fy, Mz over arrays (inputs fz, kappa, alpha, gamma, vx, pressure
+    /// of one length): the fast path, in vectorized blocks on CPUs with
+    /// AVX-512 or AVX2 and FMA (chosen at run time), plain blocks elsewhere.
+    pub fn forces_batch(&self, inputs: [&[f64]; 6], mode: Mode, fx: &mut [f64], fy: &mut [f64], mz: &mut [f64]) {
+        let n = inputs[0].len();
+        assert!(inputs.iter().all(|c| c.len() == n) && fx.len() == n && fy.len() == n && mz.len() == n);
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY (both): the CPU has the features the function is compiled for.
+            if is_x86_feature_detected!("avx512f") {
+                return unsafe { self.forces_avx512(inputs, mode, fx, fy, mz) };
+            }
+            if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+                return unsafe { self.forces_avx2(inputs, mode, fx, fy, mz) };
+            }
+        }
+        self.forces_blocks(inputs, mode, fx, fy, mz)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    unsafe fn forces_avx512(&self, inputs: [&[f64]; 6], mode: Mode, fx: &mut [f64], fy: &mut [f64], mz: &mut [f64]) {
+        self.forces_blocks(inputs, mode, fx, fy, mz)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn forces_avx2(&self, inputs: [&[f64]; 6], mode: Mode, fx: &mut [f64], fy: &mut [f64], mz: &mut [f64]) {
+        self.forces_blocks(inputs, mode, fx, fy, mz)
+    }
+
+    #[inline(always)]
+    fn forces_blocks(&self, inputs: [&[f64]; 6], mode: Mode, fx: &mut [f64], fy: &mut [f64], mz: &mut [f64]) {
+        const B: usize = 16;
+        let n = inputs[0].len();
+        let mut start = 0;
+        while start < n {
+            let len = B.min(n - start);
+            // The last block is padded with copies of its first point.
+            let col = |c: &[f64]| -> Lanes<B> { std::array::from_fn(|i| c[start + if i < len { i } else { 0 }]) };
+            let u = Inputs { fz: col(inputs[0]), kappa: col(inputs[1]), alpha: col(inputs[2]), gamma: col(inputs[3]), vx: col(inputs[4]), pressure: col(inputs[5]) };
+            let c = self.combined(&self.point(&u, mode), mode);
+            fx[start..start + len].copy_from_slice(&c.fx[..len]);
+            fy[start..start + len].copy_from_slice(&c.fy[..len]);
+            mz[start..start + len].copy_from_slice(&c.mz[..len]);
+            start += len;
+        }
+    }
+
     /// Steady-state evaluation of one point.
     pub fn evaluate(&self, u: &MfInput, mode: Mode) -> MfOutput {
         let p = &self.p;
-        let mut clamped = 0;
-        let x = self.point(u, mode, &mut clamped);
+        let x = self.point(&Inputs::from(u), mode);
         let r0 = p.unloaded_radius;
-        let (fx0, mux, kxk) = self.fx0(&x, mode);
-        let lat = self.fy0(&x, x.gamma_s, mode);
-
-        // Combined slip (4.E50-E67).
-        let mut exa = p.rex1 + p.rex2 * x.dfz;
-        if mode.limits {
-            exa = exa.min(1.0);
-        }
-        let bxa = (p.rbx1 + p.rbx3 * x.gamma_s * x.gamma_s) * (p.rbx2 * x.kappa).atan().cos() * p.lxal;
-        let gxa = magic_cos(bxa, p.rcx1, exa, x.alpha_s + p.rhx1) / magic_cos(bxa, p.rcx1, exa, p.rhx1);
-        let fx = gxa * fx0;
-        let gyk = self.gyk(&x, mode);
-        let dvyk = lat.muy * x.fz * (p.rvy1 + p.rvy2 * x.dfz + p.rvy3 * x.gamma_s) * (p.rvy4 * x.alpha_s).atan().cos();
-        let svyk = dvyk * (p.rvy5 * (p.rvy6 * x.kappa).atan()).sin() * p.lvyka * x.smooth;
-        let fy = gyk * lat.fy0 + svyk;
-
-        // Aligning moment (4.E31-E49, 4.E71-E78).
-        let fzm = if mode.limits { if x.fz <= 0.0 { 0.0 } else { x.fz_floor } } else { x.fz };
-        let (g, gs, dfz, dpi) = (x.gamma, x.gamma_s, x.dfz, x.dpi);
-        let sht = p.qhz1 + p.qhz2 * dfz + (p.qhz3 + p.qhz4 * dfz) * gs;
-        let kya_p = lat.kya + EPS * sgn1(lat.kya);
-        let alphar = x.alpha_s + lat.shy + lat.svy / kya_p;
-        let alphat = x.alpha_s + sht;
-        let dt = (p.qdz1 + p.qdz2 * dfz) * (1.0 - p.ppz1 * dpi) * (1.0 + p.qdz3 * g + p.qdz4 * g * g) * fzm * (r0 / self.fz0_prime) * p.ltr;
-        let bt = (p.qbz1 + p.qbz2 * dfz + p.qbz3 * dfz * dfz) * (1.0 + p.qbz4 * g + p.qbz5 * g.abs()) * p.lky / p.lmuy;
-        let ct = p.qcz1;
-        let mut et = (p.qez1 + p.qez2 * dfz + p.qez3 * dfz * dfz) * (1.0 + (p.qez4 + p.qez5 * gs) * (2.0 / PI) * (bt * ct * alphat).atan());
-        if mode.limits {
-            et = et.min(1.0);
-        }
-        let dr = fzm * r0
-            * ((p.qdz6 + p.qdz7 * dfz) * p.lres + ((p.qdz8 + p.qdz9 * dfz) * (1.0 + p.ppz2 * dpi) + (p.qdz10 + p.qdz11 * dfz) * gs.abs()) * gs * p.lkzc)
-            * p.lmuy
-            * sgn(x.vx)
-            * x.alpha_s.cos();
-        let br = p.qbz9 * p.lky / p.lmuy + p.qbz10 * lat.by * lat.cy;
-        let k_ratio2 = (kxk / kya_p).powi(2) * x.kappa * x.kappa;
-        let equivalent = |a: f64| (a.tan().powi(2) + k_ratio2).sqrt().atan() * sgn(a);
-        let (ar_eq, at_eq) = (equivalent(alphar), equivalent(alphat));
-        let s = r0 * (p.ssz1 + p.ssz2 * fy / p.fnomin + (p.ssz3 + p.ssz4 * dfz) * g) * p.ls;
-        let mzr = dr * (br * ar_eq).atan().cos() * x.smooth;
-        let fy_prime = gyk * self.fy0(&x, 0.0, mode).fy0;
-        let trail = dt * magic_cos(bt, ct, et, at_eq) * x.cos_alpha_prime * p.lfzo * x.smooth;
-        let mz = -trail * fy_prime + mzr + s * fx;
+        let c = self.combined(&x, mode);
+        let [fx, fy, mz, trail, mzr, mux, muy, kya, kxk] = [c.fx, c.fy, c.mz, c.trail, c.mzr, c.mux, c.muy, c.kya, c.kxk].map(|v| v[0]);
+        let (g, dfz, dpi) = (x.gamma[0], x.dfz[0], x.dpi[0]);
 
         // Overturning couple (A49 of the MF 6.1 manual).
         let f0 = p.fnomin;
-        let fzx = if x.fz < p.fzmin { x.fz * (x.fz / p.fzmin).powi(2) } else { x.fz };
+        let fzx = if x.fz[0] < p.fzmin { x.fz[0] * (x.fz[0] / p.fzmin).powi(2) } else { x.fz[0] };
         let mx = r0 * fzx * p.lmx
             * (p.qsx1 * p.lvmx - p.qsx2 * g * (1.0 + p.ppmx1 * dpi) + p.qsx3 * fy / f0
-                + p.qsx4 * (p.qsx5 * (p.qsx6 * fzx / f0).powi(2).atan()).cos() * (p.qsx7 * g + p.qsx8 * (p.qsx9 * fy / f0).atan()).sin()
-                + p.qsx10 * (p.qsx11 * fzx / f0).atan() * g)
+                + p.qsx4 * (p.qsx5 * (p.qsx6 * fzx / f0).powi(2).fast_atan()).fast_cos() * (p.qsx7 * g + p.qsx8 * (p.qsx9 * fy / f0).fast_atan()).fast_sin()
+                + p.qsx10 * (p.qsx11 * fzx / f0).fast_atan() * g)
             + r0 * p.lmx * (fy * (p.qsx13 + p.qsx14 * g.abs()) - fzx * p.qsx12 * g * g.abs());
 
         // Rolling resistance moment (A48), reduced through zero speed.
-        let fzy = if x.fz_user < p.fzmin { x.fz_user * x.fz_user / p.fzmin } else { x.fz_user };
-        let vr = x.vx / p.longvl;
+        let fzy = if x.fz_user[0] < p.fzmin { x.fz_user[0] * x.fz_user[0] / p.fzmin } else { x.fz_user[0] };
+        let vr = x.vx[0] / p.longvl;
         let mut my = -r0 * f0 * p.lmy
             * (p.qsy1 + p.qsy2 * fx / f0 + p.qsy3 * vr.abs() + p.qsy4 * vr.powi(4) + (p.qsy5 + p.qsy6 * fzy / f0) * g * g)
-            * ((fzy / f0).powf(p.qsy7) * (x.p / p.nompres).powf(p.qsy8));
-        if x.vx < 0.0 {
+            * ((fzy / f0).powf(p.qsy7) * (x.p[0] / p.nompres).powf(p.qsy8));
+        if x.vx[0] < 0.0 {
             my = -my;
         }
-        let high = p.vxlow / x.vx.abs() - 1.0;
+        let high = p.vxlow / x.vx[0].abs() - 1.0;
         let low = -1.0 - p.vxlow - high;
-        let k = x.kappa_user;
+        let k = x.kappa_user[0];
         if k >= low && k <= high {
-            my *= ((PI / 2.0) * (k + 1.0) / (high + 1.0)).sin();
+            my *= ((PI / 2.0) * (k + 1.0) / (high + 1.0)).fast_sin();
         }
         if k < low {
             my = -my;
         }
-        if x.vx == 0.0 {
+        if x.vx[0] == 0.0 {
             my = 0.0;
         }
 
@@ -650,11 +812,11 @@ impl MagicFormula {
         let (rho, rl) = self.deflection(&x, omega, r_omega, fx, fy);
         // On a motorcycle crown the wheel centre stands at r cos(gamma) + y sin(gamma)
         // above the contact point (y, r of the contour), not at R0.
-        let (contact_y, r_contact) = self.contour(x.gamma);
-        let rl = if p.mc_contour_a > 0.0 { rl + r_contact * x.gamma.cos() + contact_y * x.gamma.sin() - r0 } else { rl };
-        let cz = x.fz / rho;
+        let (contact_y, r_contact) = self.contour(x.gamma[0]);
+        let rl = if p.mc_contour_a > 0.0 { rl + r_contact * x.gamma[0].fast_cos() + contact_y * x.gamma[0].fast_sin() - r0 } else { rl };
+        let cz = x.fz[0] / rho;
         let ncz = p.vertical_stiffness * (1.0 + p.pfz1 * dpi);
-        let fz_patch = x.fz_user.min((r0 - p.rim_radius - p.bottom_offst) * ncz).max(0.0);
+        let fz_patch = x.fz_user[0].min((r0 - p.rim_radius - p.bottom_offst) * ncz).max(0.0);
         let q = fz_patch / (ncz * r0);
         let a = r0 * (p.q_ra2 * q + p.q_ra1 * q.sqrt());
         let b = p.width * (p.q_rb2 * q + p.q_rb1 * q.cbrt());
@@ -663,7 +825,7 @@ impl MagicFormula {
         MfOutput {
             fx,
             fy,
-            fz: x.fz_user,
+            fz: x.fz_user[0],
             mx,
             my,
             mz,
@@ -676,16 +838,16 @@ impl MagicFormula {
             trail,
             mzr,
             mux,
-            muy: lat.muy,
+            muy,
             cx,
             cy,
             cz,
-            kya: lat.kya,
+            kya,
             kxk,
             sigma_x: (kxk / cx).abs(),
-            sigma_y: (lat.kya / cy).abs(),
+            sigma_y: (kya / cy).abs(),
             contact_y,
-            clamped,
+            clamped: x.clamped[0],
         }
     }
 }
@@ -710,8 +872,8 @@ impl Relaxation {
             self.started = true;
         } else {
             let s = u.vx.abs() * dt;
-            let wx = if sigma_x > 0.0 { (-s / sigma_x).exp() } else { 0.0 };
-            let wy = if sigma_y > 0.0 { (-s / sigma_y).exp() } else { 0.0 };
+            let wx = if sigma_x > 0.0 { (-s / sigma_x).fast_exp() } else { 0.0 };
+            let wy = if sigma_y > 0.0 { (-s / sigma_y).fast_exp() } else { 0.0 };
             self.kappa = u.kappa + (self.kappa - u.kappa) * wx;
             self.alpha = u.alpha + (self.alpha - u.alpha) * wy;
         }
@@ -772,7 +934,7 @@ mod tests {
         for _ in 0..3 {
             r.advance(&u, 0.01, 0.3, 0.3);
         }
-        assert!((r.alpha - 0.1 * (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+        assert!((r.alpha - 0.1 * (1.0 - (-1.0f64).fast_exp())).abs() < 1e-12);
     }
 
     #[test]
@@ -784,7 +946,7 @@ mod tests {
         // and the wheel centre stands at (R0 - 0.1) cos(gamma) + 0.1 (a torus).
         let g = 0.5f64;
         let (y, r) = mf.contour(g);
-        assert!((y - 0.1 * g.sin()).abs() < 1e-12);
-        assert!((r * g.cos() + y * g.sin() - (0.2 * g.cos() + 0.1)).abs() < 1e-12);
+        assert!((y - 0.1 * g.fast_sin()).abs() < 1e-12);
+        assert!((r * g.fast_cos() + y * g.fast_sin() - (0.2 * g.fast_cos() + 0.1)).abs() < 1e-12);
     }
 }

@@ -320,6 +320,32 @@ impl PyMagicFormula {
         Ok(d)
     }
 
+    /// Fx, Fy, Mz only (the combined-slip fast path), as three arrays.
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    #[pyo3(signature = (fz, kappa, alpha, gamma, vx, pressure, limits = true, alpha_star = true))]
+    fn forces<'py>(
+        &self,
+        py: Python<'py>,
+        fz: PyReadonlyArray1<'py, f64>,
+        kappa: PyReadonlyArray1<'py, f64>,
+        alpha: PyReadonlyArray1<'py, f64>,
+        gamma: PyReadonlyArray1<'py, f64>,
+        vx: PyReadonlyArray1<'py, f64>,
+        pressure: PyReadonlyArray1<'py, f64>,
+        limits: bool,
+        alpha_star: bool,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let cols = [fz.as_slice()?, kappa.as_slice()?, alpha.as_slice()?, gamma.as_slice()?, vx.as_slice()?, pressure.as_slice()?];
+        let n = cols[0].len();
+        if cols.iter().any(|c| c.len() != n) {
+            return Err(PyValueError::new_err("all inputs must have the same length"));
+        }
+        let mode = Mode { limits, alpha_star };
+        let (mut fx, mut fy, mut mz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        py.allow_threads(|| self.mf.forces_batch(cols, mode, &mut fx, &mut fy, &mut mz));
+        Ok((fx.into_pyarray(py), fy.into_pyarray(py), mz.into_pyarray(py)))
+    }
+
     /// Crown contour: lateral contact offset and contact radius at camber gamma.
     fn contour(&self, gamma: f64) -> (f64, f64) {
         self.mf.contour(gamma)
