@@ -27,6 +27,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/thermal_bench.py
+	cd benchmarks && ../$(PY) mechanics_bench.py
 
 clean:
 	rm -rf $(VENV) target demo-out

@@ -134,7 +134,7 @@ def main(quick: bool) -> dict:
     brush = Brush.from_tire(tire)
     a, b, v = 0.04, 0.031, 20.0
     steps = 20_000 if quick else 100_000
-    dt = 2 * a / brush.spec.bristles / v
+    dt = 2 * a / brush.spec.bristles / (v * 1.02)  # one spacing of rolling at kappa = 0.02
     args = dict(fz=np.full(steps, 1100.0), vx=v, a=a, b=b, kappa=0.02, alpha=0.03, gamma=0.3, radius=0.31, dt=dt)
     brush.run(**{**args, "fz": np.full(1000, 1100.0)})
     t_brush = bench(lambda: brush.run(**args))

@@ -43,7 +43,8 @@ def test_agrees_with_mfeval(version, mode, record):
     # MF 6.2 solves Fz(Rl) = Fz; MFeval stops its secant at |dFz| < 1e-6 FNOMIN,
     # so its rho, Rl and Cz are only that close: |d rho| <= 1e-6 FNOMIN / Cz.
     solved = {"rho", "Rl", "Cz"} if version == "62" else set()
-    rho_tol = 1e-6 * load(version)["FNOMIN"] / ref["Cz"].to_numpy()[keep]
+    with np.errstate(divide="ignore"):  # Cz = 0 on the Fz = 0 row, compared as the other columns
+        rho_tol = 1e-6 * load(version)["FNOMIN"] / ref["Cz"].to_numpy()[keep]
     worst, worst_solved = 0.0, 0.0
     for rc, oc in COLUMNS.items():
         r = ref[rc].to_numpy()[keep]

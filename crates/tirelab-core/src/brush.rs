@@ -261,7 +261,8 @@ impl BrushModel {
     /// Substeps of at most one bristle spacing of rolling over `duration`; the mean output.
     fn integrate(&mut self, u: &BrushInput, duration: f64, v_roll: f64) -> BrushOutput {
         let spacing = 2.0 * u.a / self.p.bristles as f64;
-        let n_sub = ((v_roll.abs() * duration / spacing).ceil() as usize).max(1);
+        // (less a hair, so that a step of exactly one spacing is one substep despite round-off)
+        let n_sub = ((v_roll.abs() * duration / spacing - 1e-9).ceil() as usize).max(1);
         let h = duration / n_sub as f64;
         let mut acc = [0.0; 7];
         for _ in 0..n_sub {
