@@ -181,3 +181,19 @@ def test_slip_power_is_all_dissipated(record):
         work = -(out["Fx"] * (-k * 20.0) + out["Fy"] * 20.0 * np.tan(a))
         worst = max(worst, abs(out["friction_power"] + out["hysteresis_power"] - work) / work)
     record("brush: sliding + tread losses = slip power (800 bristles)", worst, 5e-3, "rel")
+
+
+def test_contact_area_falls_with_speed(record):
+    """The tread's storage stiffness rises with the excitation frequency
+    2 pi V / wavelength (standard linear solid), so it fills less of the
+    texture at speed: over the same 8 m of road, the area at 130 km/h is below
+    that at 10 km/h (the source's 'contact area against speed')."""
+    nominal = 2 * 0.06 * 2 * 0.04
+
+    def area(v_kmh):
+        v = v_kmh / 3.6
+        out = texture_brush(0.8).run(fz=np.full(80, 4000.0), vx=v, a=0.06, b=0.04, dt=8.0 / v / 80)
+        return out["contact_area"].iloc[10:].mean() / nominal
+
+    slow, fast = area(10), area(130)
+    record("texture: area(130 km/h) / area(10 km/h) (< 1)", fast / slow, 1.0, "")
