@@ -99,7 +99,7 @@ class MagicFormula:
             if not np.all(np.isfinite(a)):
                 row = int(np.flatnonzero(~np.isfinite(a))[0])
                 raise ParameterError(f"{name}: not a finite number at row {row}")
-        raw = self._core.evaluate(*flat, limits=limits != "off", alpha_star=alpha_star)
+        raw = self._core.evaluate(flat, limits=limits != "off", alpha_star=alpha_star)
         clamped = raw["clamped"]
         if limits != "off" and clamped.any():
             report = _limit_report(clamped, self.tir.source)
@@ -119,7 +119,7 @@ class MagicFormula:
         vx = self.tir["LONGVL"] if vx is None else vx
         arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
                                        (fz, kappa, alpha, gamma, vx, 0.0 if pressure is None else pressure)))
-        return self._core.forces(*(np.ascontiguousarray(a.ravel()) for a in arrays), limits=limits,
+        return self._core.forces([np.ascontiguousarray(a.ravel()) for a in arrays], limits=limits,
                                  alpha_star=alpha_star)
 
     def curves(self, loads=None, cambers=(0.0,), alpha=None, kappa=None, vx=None) -> pd.DataFrame:

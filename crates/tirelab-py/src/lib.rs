@@ -133,6 +133,18 @@ fn outputs_dict(py: Python<'_>, out: Outputs) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
+/// The slices of `count` input columns of one length.
+fn same_length<'a>(columns: &'a [PyReadonlyArray1<'_, f64>], count: usize, what: &str) -> PyResult<Vec<&'a [f64]>> {
+    if columns.len() != count {
+        return Err(PyValueError::new_err(format!("{what} needs {count} input columns")));
+    }
+    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect::<Result<_, _>>()?;
+    if cols.iter().any(|c| c.len() != cols[0].len()) {
+        return Err(PyValueError::new_err(format!("{what}: all input columns must have the same length")));
+    }
+    Ok(cols)
+}
+
 fn input_series<'a>(t: &'a PyReadonlyArray1<'_, f64>, channels: &'a [PyReadonlyArray1<'_, f64>]) -> PyResult<Inputs<'a>> {
     if channels.len() != 11 {
         return Err(PyValueError::new_err("run needs the 11 input channels"));
@@ -243,14 +255,8 @@ impl BrushStepper {
     /// Steps of `dt` over input columns (fz, vx, kappa, alpha, gamma, a, b,
     /// radius, grip); returns rows of BrushOutput::NAMES.
     fn run<'py>(&mut self, py: Python<'py>, columns: Vec<PyReadonlyArray1<'py, f64>>, dt: f64) -> PyResult<Bound<'py, PyAny>> {
-        if columns.len() != 9 {
-            return Err(PyValueError::new_err("run needs 9 input columns"));
-        }
-        let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect::<Result<_, _>>()?;
+        let cols = same_length(&columns, 9, "run")?;
         let n = cols[0].len();
-        if cols.iter().any(|c| c.len() != n) {
-            return Err(PyValueError::new_err("all columns must have the same length"));
-        }
         let m = BrushOutput::NAMES.len();
         let mut out = vec![0.0; n * m];
         let model = &mut self.model;
@@ -280,28 +286,13 @@ impl PyMagicFormula {
         Ok(Self { mf })
     }
 
-    /// Steady-state forces and moments; every input array has the same length.
-    /// Returns the output columns (MfOutput::NAMES) and the clamped-limit bits.
-    #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (fz, kappa, alpha, gamma, vx, pressure, omega, limits = true, alpha_star = true))]
-    fn evaluate<'py>(
-        &self,
-        py: Python<'py>,
-        fz: PyReadonlyArray1<'py, f64>,
-        kappa: PyReadonlyArray1<'py, f64>,
-        alpha: PyReadonlyArray1<'py, f64>,
-        gamma: PyReadonlyArray1<'py, f64>,
-        vx: PyReadonlyArray1<'py, f64>,
-        pressure: PyReadonlyArray1<'py, f64>,
-        omega: PyReadonlyArray1<'py, f64>,
-        limits: bool,
-        alpha_star: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let cols = [fz.as_slice()?, kappa.as_slice()?, alpha.as_slice()?, gamma.as_slice()?, vx.as_slice()?, pressure.as_slice()?, omega.as_slice()?];
+    /// Steady-state forces and moments over the input columns (fz, kappa,
+    /// alpha, gamma, vx, pressure, omega) of one length. Returns the output
+    /// columns (MfOutput::NAMES) and the clamped-limit bits.
+    #[pyo3(signature = (columns, limits = true, alpha_star = true))]
+    fn evaluate<'py>(&self, py: Python<'py>, columns: Vec<PyReadonlyArray1<'py, f64>>, limits: bool, alpha_star: bool) -> PyResult<Bound<'py, PyDict>> {
+        let cols = same_length(&columns, 7, "evaluate")?;
         let n = cols[0].len();
-        if cols.iter().any(|c| c.len() != n) {
-            return Err(PyValueError::new_err("all inputs must have the same length"));
-        }
         let mode = Mode { limits, alpha_star };
         let mut out = vec![0.0; n * MfOutput::NAMES.len()];
         let mut clamped = vec![0u32; n];
@@ -320,26 +311,19 @@ impl PyMagicFormula {
         Ok(d)
     }
 
-    /// Fx, Fy, Mz only (the combined-slip fast path), as three arrays.
-    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
-    #[pyo3(signature = (fz, kappa, alpha, gamma, vx, pressure, limits = true, alpha_star = true))]
+    /// Fx, Fy, Mz only (the combined-slip fast path) over the columns (fz,
+    /// kappa, alpha, gamma, vx, pressure), as three arrays.
+    #[allow(clippy::type_complexity)]
+    #[pyo3(signature = (columns, limits = true, alpha_star = true))]
     fn forces<'py>(
         &self,
         py: Python<'py>,
-        fz: PyReadonlyArray1<'py, f64>,
-        kappa: PyReadonlyArray1<'py, f64>,
-        alpha: PyReadonlyArray1<'py, f64>,
-        gamma: PyReadonlyArray1<'py, f64>,
-        vx: PyReadonlyArray1<'py, f64>,
-        pressure: PyReadonlyArray1<'py, f64>,
+        columns: Vec<PyReadonlyArray1<'py, f64>>,
         limits: bool,
         alpha_star: bool,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
-        let cols = [fz.as_slice()?, kappa.as_slice()?, alpha.as_slice()?, gamma.as_slice()?, vx.as_slice()?, pressure.as_slice()?];
+        let cols: [&[f64]; 6] = same_length(&columns, 6, "forces")?.try_into().expect("6 columns");
         let n = cols[0].len();
-        if cols.iter().any(|c| c.len() != n) {
-            return Err(PyValueError::new_err("all inputs must have the same length"));
-        }
         let mode = Mode { limits, alpha_star };
         let (mut fx, mut fy, mut mz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         py.allow_threads(|| self.mf.forces_batch(cols, mode, &mut fx, &mut fy, &mut mz));
