@@ -89,3 +89,39 @@ def test_limits_warn_clamp_or_raise():
         mf.evaluate(fz=4000, limits="maybe")
     with pytest.raises(ParameterError, match="kappa: not a finite number at row 2"):
         mf.evaluate(fz=4000, kappa=[0, 0, np.nan])
+
+
+def test_tire_without_mechanics_is_named(tmp_path):
+    import tirelab
+
+    tire = tirelab.Tire.load("rear_180_55_ZR17")
+    raw = {k: v for k, v in tire.raw.items() if k != "mechanics"}
+    bare = tirelab.Tire(raw, where="bare.yaml")
+    tel = tirelab.maneuvers.slalom(duration=2)["rear"]
+    with pytest.raises(ParameterError, match="bare.yaml: key 'mechanics' is missing"):
+        tirelab.simulate_tire(bare, tel)
+    with pytest.raises(ParameterError, match="mechanics = 'fem'"):
+        tirelab.simulate_tire(tire, tel, mechanics="fem")
+
+
+def test_measured_texture_profile(tmp_path):
+    from tirelab import texture
+
+    x = np.arange(0, 400.0, 0.5)  # mm
+    z = 0.8 * np.sin(2 * np.pi * x / 10.0)
+    path = tmp_path / "profile.csv"
+    import pandas as pd
+
+    pd.DataFrame({"x[mm]": x, "z[mm]": z}).to_csv(path, index=False)
+    heights, spacing = texture.read_profile(path)
+    assert spacing == pytest.approx(0.5e-3) and np.max(heights) == pytest.approx(0.8e-3, rel=1e-3)
+    # A sine of amplitude A has MPD about A (peak of each half minus the mean
+    # level); the regression slope ISO 13473-1 removes per baseline tilts the
+    # sine of 10 periods enough to move the peaks by a few per cent.
+    assert texture.mean_profile_depth(heights, spacing) == pytest.approx(0.8e-3, rel=5e-2)
+    pd.DataFrame({"x[mm]": x[::-1], "z[mm]": z}).to_csv(path, index=False)
+    with pytest.raises(ParameterError, match="column 'x' must increase"):
+        texture.read_profile(path)
+    pd.DataFrame({"x": x, "z[mm]": z}).to_csv(path, index=False)
+    with pytest.raises(ParameterError, match=r"needs columns 'x\[unit\]'"):
+        texture.read_profile(path)
