@@ -122,6 +122,20 @@ class MagicFormula:
         return self._core.forces([np.ascontiguousarray(a.ravel()) for a in arrays], limits=limits,
                                  alpha_star=alpha_star)
 
+    def stepper(self, limits: bool = True, alpha_star: bool = True) -> "MagicFormulaStepper":
+        """A per-step evaluation with first-order slip relaxation (relaxation
+        lengths sigma = K / C of the file), for simulation loops."""
+        return MagicFormulaStepper(self, limits, alpha_star)
+
+    def vertical_force(self, deflection, *, gamma=0.0, vx=None, omega=None, fx=0.0, fy=0.0, pressure=None) -> np.ndarray:
+        """Fz (N) from the radial deflection `R_omega - Rl` (m): the load-deflection
+        law of the file's version with its speed, force, pressure (and, MF 6.2,
+        camber) terms. `omega` None means vx / R0."""
+        vx = self.tir["LONGVL"] if vx is None else vx
+        arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (
+            deflection, gamma, vx, 0.0 if pressure is None else pressure, 0.0 if omega is None else omega, fx, fy)))
+        return self._core.vertical_force([np.ascontiguousarray(a.ravel()) for a in arrays]).reshape(arrays[0].shape)
+
     def curves(self, loads=None, cambers=(0.0,), alpha=None, kappa=None, vx=None) -> pd.DataFrame:
         """Pure-slip characteristics in long form: Fy, Mz against alpha and Fx
         against kappa, at each load and camber."""
@@ -142,6 +156,20 @@ class MagicFormula:
 
     def __repr__(self) -> str:
         return f"MagicFormula(MF {self.version / 10:.1f}, {self.tir.source})"
+
+
+class MagicFormulaStepper:
+    """`step(dt, fz=, kappa=, alpha=, gamma=, vx=, pressure=0, omega=0)` -> dict
+    of the outputs at the lagged contact slips (plus `kappa_contact`,
+    `alpha_contact`); SI units. The first step starts relaxed."""
+
+    def __init__(self, mf: MagicFormula, limits: bool, alpha_star: bool):
+        self._core = _core.MfStepper(json.dumps(mf.tir.model_params()), limits=limits, alpha_star=alpha_star)
+
+    def step(self, dt: float, *, fz: float, kappa: float = 0.0, alpha: float = 0.0, gamma: float = 0.0, vx: float,
+             pressure: float = 0.0, omega: float = 0.0) -> dict[str, float]:
+        values, kappa_c, alpha_c = self._core.step(dt, fz, kappa, alpha, gamma, vx, pressure, omega)
+        return {**dict(zip(OUTPUTS, values)), "kappa_contact": kappa_c, "alpha_contact": alpha_c}
 
 
 def _limit_report(clamped: np.ndarray, source: str) -> str:

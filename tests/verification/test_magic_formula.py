@@ -130,3 +130,36 @@ def test_combined_slip_weights_do_not_exceed_pure_slip(version, record):
 def test_wheel_in_the_air_gives_no_force():
     out = load("62").evaluate(fz=[0.0, -100.0], alpha=0.1, kappa=0.1)
     assert np.all(out[["Fx", "Fy", "Mz", "Mx"]].abs().to_numpy() < 1e-9)
+
+
+@pytest.mark.parametrize("version", ["61", "62"])
+def test_vertical_force_from_deflection_inverts_the_loaded_radius(version, record):
+    """Fz -> Rl (evaluate) -> deflection R_omega - Rl -> Fz (vertical_force)
+    returns the load: exact for MF 6.1 (closed form), to the 1e-9 FNOMIN of the
+    Rl iteration for MF 6.2; with camber, forces and pressure away from nominal."""
+    mf = load(version)
+    fz = np.linspace(0.2, 2.0, 10) * mf["FNOMIN"]
+    out = mf.evaluate(fz=fz, kappa=0.03, alpha=0.05, gamma=0.05, vx=20.0, pressure=0.9 * mf["INFLPRES"], limits="off")
+    r0, v0 = mf["UNLOADED_RADIUS"], mf["LONGVL"]
+    r_omega = r0 * (mf["Q_RE0"] + mf["Q_V1"] * (out.omega * r0 / v0) ** 2)
+    back = mf.vertical_force(r_omega - out.Rl, gamma=0.05, vx=20.0, omega=out.omega, fx=out.Fx, fy=out.Fy,
+                             pressure=0.9 * mf["INFLPRES"])
+    err = float(np.max(np.abs(back - fz)) / mf["FNOMIN"])
+    record(f"MF {version[0]}.{version[1]} Fz(deflection(Fz)) round trip, share of FNOMIN", err, 1e-8, "")
+
+
+def test_relaxation_lags_the_side_force_by_the_relaxation_length(record):
+    """A step of slip angle at constant load and speed: after rolling s the
+    contact slip is alpha (1 - exp(-s / sigma_y)), sigma_y = Kya / Cy (constant at
+    constant Fz), and the force is the steady force at that slip: exact to round-off."""
+    mf = load("61")
+    st = mf.stepper(limits=False)
+    st.step(0.001, fz=4000, alpha=0.0, vx=20.0)
+    sigma = mf.evaluate(fz=4000, vx=20.0, limits="off")["sigma_y"][0]
+    worst = 0.0
+    for n in range(1, 40):
+        out = st.step(0.001, fz=4000, alpha=0.05, vx=20.0)
+        expected_alpha = 0.05 * (1 - np.exp(-n * 0.02 / sigma))
+        steady = mf.evaluate(fz=4000, alpha=expected_alpha, vx=20.0, limits="off")["Fy"][0]
+        worst = max(worst, abs(out["alpha_contact"] - expected_alpha) / 0.05, abs(out["Fy"] - steady) / abs(steady))
+    record("MF first-order relaxation vs exp(-s/sigma_y)", worst, 1e-12, "rel")

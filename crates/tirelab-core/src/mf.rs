@@ -633,6 +633,31 @@ impl MagicFormula {
         }
     }
 
+    /// Vertical force from the radial deflection `rho = R_omega - Rl` (free
+    /// radius at this speed minus loaded radius): MF 6.1's load-deflection law
+    /// (with the speed, Fx, Fy and pressure terms), or MF 6.2's with its camber
+    /// terms. `u.fz` and the slips are not used; `u.omega` = 0 means Vx / R0.
+    pub fn vertical_force(&self, u: &MfInput, deflection: f64, fx: f64, fy: f64) -> f64 {
+        let p = &self.p;
+        let r0 = p.unloaded_radius;
+        let mut x = self.point(&Inputs::from(&MfInput { fz: p.fnomin, ..*u }), Mode { limits: false, alpha_star: false });
+        x.gamma = [u.gamma];
+        let omega = if u.omega != 0.0 { u.omega } else { u.vx / r0 };
+        let r_omega = r0 * (p.q_re0 + p.q_v1 * (omega * r0 / p.longvl).powi(2));
+        if deflection <= 0.0 {
+            return 0.0;
+        }
+        if p.fittyp as i64 == 62 {
+            self.fz62(&x, omega, r_omega, r_omega - deflection, fx, fy).0.max(0.0)
+        } else {
+            let ext = (1.0 + p.q_v2 * (r0 / p.longvl) * omega.abs() - (p.q_fcx * fx / p.fnomin).powi(2) - (p.q_fcy * fy / p.fnomin).powi(2))
+                * (1.0 + p.pfz1 * x.dpi[0])
+                * p.fnomin;
+            let q = deflection / r0;
+            (ext * (self.q_fz1 * q + p.q_fz2 * q * q)).max(0.0)
+        }
+    }
+
     /// Crown contour of a motorcycle tire: an ellipse of semi-axes
     /// A*WIDTH/2 (lateral) and B*WIDTH/2 (radial) whose top touches the
     /// unloaded radius. At inclination gamma the contact is where its normal

@@ -330,9 +330,55 @@ impl PyMagicFormula {
         Ok((fx.into_pyarray(py), fy.into_pyarray(py), mz.into_pyarray(py)))
     }
 
+    /// Vertical force from the deflection over the columns (deflection, gamma,
+    /// vx, pressure, omega, fx, fy).
+    fn vertical_force<'py>(&self, py: Python<'py>, columns: Vec<PyReadonlyArray1<'py, f64>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let c = same_length(&columns, 7, "vertical_force")?;
+        let fz: Vec<f64> = (0..c[0].len())
+            .map(|i| {
+                let u = MfInput { gamma: c[1][i], vx: c[2][i], pressure: c[3][i], omega: c[4][i], ..Default::default() };
+                self.mf.vertical_force(&u, c[0][i], c[5][i], c[6][i])
+            })
+            .collect();
+        Ok(fz.into_pyarray(py))
+    }
+
     /// Crown contour: lateral contact offset and contact radius at camber gamma.
     fn contour(&self, gamma: f64) -> (f64, f64) {
         self.mf.contour(gamma)
+    }
+}
+
+/// The Magic Formula stepped in time with first-order slip relaxation, for
+/// simulation loops driven from Python (one call per step).
+#[pyclass(module = "tirelab._core")]
+struct MfStepper {
+    mf: mf::MagicFormula,
+    relax: mf::Relaxation,
+    sigma: (f64, f64),
+    mode: Mode,
+}
+
+#[pymethods]
+impl MfStepper {
+    #[new]
+    #[pyo3(signature = (params_json, limits = true, alpha_star = true))]
+    fn new(params_json: &str, limits: bool, alpha_star: bool) -> PyResult<Self> {
+        let p: MfParams = serde_json::from_str(params_json).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let mf = mf::MagicFormula::new(p).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self { mf, relax: mf::Relaxation::default(), sigma: (0.0, 0.0), mode: Mode { limits, alpha_star } })
+    }
+
+    /// Advances dt with the wheel slips given; returns the outputs (MF_OUTPUTS
+    /// order) at the lagged contact slips, and those slips (kappa', alpha').
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (dt, fz, kappa, alpha, gamma, vx, pressure = 0.0, omega = 0.0))]
+    fn step(&mut self, dt: f64, fz: f64, kappa: f64, alpha: f64, gamma: f64, vx: f64, pressure: f64, omega: f64) -> (Vec<f64>, f64, f64) {
+        let u = MfInput { fz, kappa, alpha, gamma, vx, pressure, omega };
+        let lagged = self.relax.advance(&u, dt, self.sigma.0, self.sigma.1);
+        let o = self.mf.evaluate(&lagged, self.mode);
+        self.sigma = (o.sigma_x, o.sigma_y);
+        (o.as_array().to_vec(), lagged.kappa, lagged.alpha)
     }
 }
 
@@ -346,6 +392,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ThermalStepper>()?;
     m.add_class::<PyMagicFormula>()?;
     m.add_class::<CoupledStepper>()?;
+    m.add_class::<MfStepper>()?;
     m.add_class::<BrushStepper>()?;
     m.add("MECHANICS_OUTPUTS", MECHANICS_NAMES.to_vec())?;
     m.add("BRUSH_OUTPUTS", BrushOutput::NAMES.to_vec())?;
