@@ -99,3 +99,18 @@ def test_energy_closes_and_airborne_rows_are_normal(mechanics, record):
     e = r.energy_balance()
     rel = abs(e["residual"].iloc[-1]) / e["friction"].iloc[-1]
     record(f"{mechanics}: coupled energy balance residual / friction energy", rel, 1e-10, "rel")
+
+
+def test_wlf_master_curve_grip():
+    """A compound given as a WLF-shifted master curve: the grip factor of the
+    run is the curve at log10(aT v), v the slip speed, T the tread core."""
+    tire = tirelab.Tire.load(REAR).override({"mechanics.grip": {
+        "source": "test: WLF universal constants, a linear master curve", "law": "wlf", "c1": 17.44, "c2": 51.6,
+        "reference_temperature": "60 degC", "master_curve": [[-4, 0.6], [4, 1.2]]}})
+    vx, alpha = 25.0, np.radians(3)
+    r = simulate_tire(tire, kinematics([(10, 1100, vx, 0.0, alpha, 0.0)]))
+    f = r.forces.iloc[1:]
+    d = f["T_grip"] - (60 + 273.15)
+    log_at = -17.44 * d / (51.6 + d)
+    expected = np.interp(log_at + np.log10(vx * np.tan(alpha)), [-4, 4], [0.6, 1.2])
+    assert np.max(np.abs(expected - f["grip"])) < 1e-12

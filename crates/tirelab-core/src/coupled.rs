@@ -256,3 +256,24 @@ impl CoupledModel {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grip_table_and_wlf_master_curve() {
+        let table = GripCurve::Table { temperature: vec![300.0, 350.0], factor: vec![0.8, 1.0] };
+        assert_eq!(table.factor(290.0, 1.0), 0.8);
+        assert!((table.factor(325.0, 1.0) - 0.9).abs() < 1e-15);
+        // WLF with the universal constants: at T = Tref the master curve is read at log10(v);
+        // 10 K colder, log10 aT = 17.44 * 10 / (51.6 - 10) and the curve is read that much higher.
+        let wlf = GripCurve::Wlf { c1: 17.44, c2: 51.6, t_ref: 360.0, log_speed: vec![-2.0, 8.0], factor: vec![0.5, 1.5] };
+        let at = |log_v: f64| 0.5 + (log_v + 2.0) / 10.0;
+        assert!((wlf.factor(360.0, 0.1) - at(-1.0)).abs() < 1e-12);
+        let shift = 17.44 * 10.0 / (51.6 - 10.0);
+        assert!((wlf.factor(350.0, 0.1) - at(-1.0 + shift)).abs() < 1e-12);
+        assert!(wlf.validate().is_ok());
+        assert!(GripCurve::Table { temperature: vec![300.0, 290.0], factor: vec![1.0, 1.0] }.validate().is_err());
+    }
+}
