@@ -68,7 +68,7 @@ impl GripCurve {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum MechanicsConfig {
     Mf {
-        params: MfParams,
+        params: Box<MfParams>,
         #[serde(default = "yes")]
         limits: bool,
         #[serde(default = "yes")]
@@ -100,8 +100,8 @@ fn tread_core() -> usize {
 }
 
 enum Mechanics {
-    Mf { mf: MagicFormula, mode: Mode, relax: Option<Relaxation>, sigma: (f64, f64), lmu: (f64, f64) },
-    Brush(Box<BrushModel>),
+    Mf { mf: Box<MagicFormula>, mode: Mode, relax: Option<Relaxation>, sigma: (f64, f64), lmu: (f64, f64) },
+    Brush(BrushModel),
 }
 
 /// What the mechanics give per recorded instant.
@@ -131,10 +131,10 @@ impl CoupledModel {
         let mechanics = match cfg.mechanics {
             MechanicsConfig::Mf { params, limits, alpha_star, transient } => {
                 let lmu = (params.lmux, params.lmuy);
-                let mf = MagicFormula::new(params)?;
+                let mf = Box::new(MagicFormula::new(*params)?);
                 Mechanics::Mf { mf, mode: Mode { limits, alpha_star }, relax: transient.then(Relaxation::default), sigma: (0.0, 0.0), lmu }
             }
-            MechanicsConfig::Brush { params } => Mechanics::Brush(Box::new(BrushModel::new(params)?)),
+            MechanicsConfig::Brush { params } => Mechanics::Brush(BrushModel::new(params)?),
         };
         let p_gauge0 = thermal.inner_air_gauge_pressure();
         // The record at t0: no load yet, the initial tread temperature, grip and pressure.

@@ -27,7 +27,7 @@ const TAN_3PI_8: f64 = 2.414_213_562_373_095;
 /// pi/2 in two parts (the first with 33 significant bits, fdlibm's pio2_1/pio2_1t).
 const PIO2_HI: f64 = 1.570_796_326_734_125_6;
 const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
-const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
 const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer (ties
