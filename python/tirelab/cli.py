@@ -48,7 +48,8 @@ def _quantity(text: Optional[str], unit: str, what: str) -> Optional[float]:
 
 
 def _print_summary(summaries: dict[str, dict]) -> None:
-    table = Table(title="tread core against the compound window: " + ", ".join(s["tire"] for s in summaries.values()))
+    names = dict.fromkeys(s["tire"] for s in summaries.values())
+    table = Table(title="tread core against the compound window: " + ", ".join(names))
     for col in ("run", "peak [degC]", "final [degC]", "warm-up [s]", "below [s]", "in [s]", "above [s]",
                 "p gauge end [bar]", "energy residual"):
         table.add_column(col, justify="right")
@@ -238,19 +239,29 @@ def mechanics_run(
 @app.command()
 def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder for the demo results"),
          duration: str = typer.Option("120 s", help="slalom duration")):
-    """Generate a slalom, run the front and rear tires (16 ribs), write results and figures, print the summary."""
+    """Generate a slalom, run the front and rear tires (16 ribs) with the thermal model on the telemetry and
+    with the Magic Formula coupled both ways on its kinematics; write results, curves and figures, print the summary."""
+    from . import plots
+    from .coupled import simulate_tire
+
     seconds = _quantity(duration, "s", "--duration")
     runs = maneuvers.slalom(duration=seconds, line="tight")
     summaries = {}
     for wheel, tire_name in (("front", "front_120_70_ZR17"), ("rear", "rear_180_55_ZR17")):
+        tire = Tire.load(tire_name)
         tel_path = out_dir / f"slalom_{wheel}.csv"
         runs[wheel].write(tel_path)
-        result = simulate_thermal(Tire.load(tire_name), Telemetry.read(tel_path), ribs=16, progress=sys.stderr.isatty())
+        result = simulate_thermal(tire, Telemetry.read(tel_path), ribs=16, progress=sys.stderr.isatty())
         result.write(out_dir / wheel)
         summaries[wheel] = result.summary()
+        coupled = simulate_tire(tire, Telemetry.read(tel_path, kinematics=True), mechanics="mf", coupled=True, ribs=16)
+        coupled.write(out_dir / f"{wheel}_coupled")
+        summaries[f"{wheel} coupled"] = coupled.summary()
+        mf = _magic_formula(tire_name)
+        plots.mechanics_curves(mf.curves(cambers=[0.0, 0.5, 0.9]), f"{tire_name}.tir", path=out_dir / f"{wheel}_curves.png")
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
     _print_summary(summaries)
-    out.print(f"demo results and figures in {out_dir}/ (front/, rear/, summary.json)")
+    out.print(f"demo results and figures in {out_dir}/ (front/, rear/, *_coupled/, *_curves.png, summary.json)")
 
 
 def main() -> None:
