@@ -70,7 +70,9 @@ def test_demo(tmp_path):
     for wheel in ("front", "rear"):
         assert (tmp_path / "demo" / wheel / "temperatures.png").exists()
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
-    assert set(summary) == {"front", "rear"} and summary["rear"]["tire"] == "rear_180_55_ZR17"
+    assert set(summary) == {"front", "rear", "front coupled", "rear coupled"} and summary["rear"]["tire"] == "rear_180_55_ZR17"
+    assert summary["rear coupled"]["mechanics"]["peak |Fy| [N]"] > 100
+    assert (tmp_path / "demo" / "rear_curves.png").exists() and (tmp_path / "demo" / "rear_coupled" / "channels.csv").exists()
     assert "tread core against the compound window" in r.stdout
 
 
