@@ -227,7 +227,7 @@ fn equivalent(a: f64, k2: f64) -> f64 {
 }
 
 /// N operating points, as `MfInput` lane by lane.
-struct Inputs<const N: usize> {
+struct Batch<const N: usize> {
     fz: Lanes<N>,
     kappa: Lanes<N>,
     alpha: Lanes<N>,
@@ -236,7 +236,7 @@ struct Inputs<const N: usize> {
     pressure: Lanes<N>,
 }
 
-impl From<&MfInput> for Inputs<1> {
+impl From<&MfInput> for Batch<1> {
     fn from(u: &MfInput) -> Self {
         Self { fz: [u.fz], kappa: [u.kappa], alpha: [u.alpha], gamma: [u.gamma], vx: [u.vx], pressure: [u.pressure] }
     }
@@ -357,7 +357,7 @@ impl MagicFormula {
     }
 
     #[inline(always)]
-    fn point<const N: usize>(&self, u: &Inputs<N>, mode: Mode) -> Point<N> {
+    fn point<const N: usize>(&self, u: &Batch<N>, mode: Mode) -> Point<N> {
         let p = &self.p;
         let fz_user: Lanes<N> = lanes!(|i| u.fz[i].max(0.0));
         let pressure0: Lanes<N> = lanes!(|i| if u.pressure[i] > 0.0 { u.pressure[i] } else { p.inflpres });
@@ -639,14 +639,14 @@ impl MagicFormula {
     /// terms. `u.fz` and the slips are not used; `u.omega` = 0 means Vx / R0.
     pub fn vertical_force(&self, u: &MfInput, deflection: f64, fx: f64, fy: f64) -> f64 {
         let p = &self.p;
-        let r0 = p.unloaded_radius;
-        let mut x = self.point(&Inputs::from(&MfInput { fz: p.fnomin, ..*u }), Mode { limits: false, alpha_star: false });
-        x.gamma = [u.gamma];
-        let omega = if u.omega != 0.0 { u.omega } else { u.vx / r0 };
-        let r_omega = r0 * (p.q_re0 + p.q_v1 * (omega * r0 / p.longvl).powi(2));
         if deflection <= 0.0 {
             return 0.0;
         }
+        let r0 = p.unloaded_radius;
+        // The pressure and camber the load laws read (no limit checks: the deflection is given).
+        let x = self.point(&Batch::from(&MfInput { fz: p.fnomin, ..*u }), Mode { limits: false, alpha_star: false });
+        let omega = if u.omega != 0.0 { u.omega } else { u.vx / r0 };
+        let r_omega = r0 * (p.q_re0 + p.q_v1 * (omega * r0 / p.longvl).powi(2));
         if p.fittyp as i64 == 62 {
             self.fz62(&x, omega, r_omega, r_omega - deflection, fx, fy).0.max(0.0)
         } else {
@@ -739,7 +739,7 @@ impl MagicFormula {
 
     /// Fx, Fy and Mz only (no radii, patch or rolling resistance): the fast path.
     pub fn forces(&self, u: &MfInput, mode: Mode) -> (f64, f64, f64) {
-        let c = self.combined(&self.point(&Inputs::from(u), mode), mode);
+        let c = self.combined(&self.point(&Batch::from(u), mode), mode);
         (c.fx[0], c.fy[0], c.mz[0])
     }
 
@@ -783,7 +783,7 @@ impl MagicFormula {
             let len = B.min(n - start);
             // The last block is padded with copies of its first point.
             let col = |c: &[f64]| -> Lanes<B> { std::array::from_fn(|i| c[start + if i < len { i } else { 0 }]) };
-            let u = Inputs { fz: col(inputs[0]), kappa: col(inputs[1]), alpha: col(inputs[2]), gamma: col(inputs[3]), vx: col(inputs[4]), pressure: col(inputs[5]) };
+            let u = Batch { fz: col(inputs[0]), kappa: col(inputs[1]), alpha: col(inputs[2]), gamma: col(inputs[3]), vx: col(inputs[4]), pressure: col(inputs[5]) };
             let c = self.combined(&self.point(&u, mode), mode);
             fx[start..start + len].copy_from_slice(&c.fx[..len]);
             fy[start..start + len].copy_from_slice(&c.fy[..len]);
@@ -795,7 +795,7 @@ impl MagicFormula {
     /// Steady-state evaluation of one point.
     pub fn evaluate(&self, u: &MfInput, mode: Mode) -> MfOutput {
         let p = &self.p;
-        let x = self.point(&Inputs::from(u), mode);
+        let x = self.point(&Batch::from(u), mode);
         let r0 = p.unloaded_radius;
         let c = self.combined(&x, mode);
         let [fx, fy, mz, trail, mzr, mux, muy, kya, kxk] = [c.fx, c.fy, c.mz, c.trail, c.mzr, c.mux, c.muy, c.kya, c.kxk].map(|v| v[0]);
