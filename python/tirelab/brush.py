@@ -65,10 +65,6 @@ class Brush:
             raise ParameterError(f"{tire.where}: key 'mechanics.brush' is missing")
         return cls(tire.spec.mechanics.brush, tire.folder)
 
-    def with_changes(self, **changes) -> "Brush":
-        """A copy with some fields of the spec replaced (e.g. texture=None)."""
-        return Brush(self.spec.model_copy(update=changes))
-
     def run(self, *, fz, vx, a, b, kappa=0.0, alpha=0.0, gamma=0.0, radius=0.3, grip=1.0, dt=1e-3) -> pd.DataFrame:
         cols = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (fz, vx, kappa, alpha, gamma, a, b, radius, grip)))
         flat = [np.ascontiguousarray(c.ravel()) for c in cols]

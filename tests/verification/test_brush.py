@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tirelab.brush import Brush
-from tirelab.tire import BrushSpec
+from tirelab.tire import BrushSpec, FrictionLawSpec
 
 A, B, FZ, MU, K = 0.05, 0.03, 2000.0, 1.2, 3.0e7  # half length, half width, N, -, N/m^3
 C_P = K * 2 * B  # tread stiffness per unit length of the patch, N/m^2
@@ -116,8 +116,8 @@ def test_combined_slip_stays_inside_the_friction_ellipse(record):
     """Each bristle's force stays inside its friction ellipse (mu_x q, mu_y q),
     so their sum stays inside (mu_x Fz, mu_y Fz) (a sum of points in scaled
     copies of a convex set): exact to round-off."""
-    law = {"mu_static": 1.3, "mu_coulomb": 1.3, "v_stribeck": "2 m/s"}
-    brush = Brush(spec(200).model_copy(update={"friction_x": spec(200).friction_x.model_validate({**law, "mu_static": 1.4, "mu_coulomb": 1.4})}))
+    law_x = FrictionLawSpec.model_validate({"mu_static": 1.4, "mu_coulomb": 1.4, "v_stribeck": "2 m/s"})
+    brush = Brush(spec(200, mu_s=1.3, mu_c=1.3).model_copy(update={"friction_x": law_x}))
     worst = 0.0
     for k in (-0.3, -0.05, 0.02, 0.1):
         for a in np.radians([1, 3, 8, 20]):
