@@ -73,7 +73,7 @@ def contact_area():
 
 def brush_vs_analytic():
     brush = Brush(spec(100))
-    alphas = np.radians(np.linspace(0.05, 12, 40))
+    alphas = np.radians(np.linspace(0.05, 50, 60))  # to full sliding (theta tan(alpha) = 1 at 38.7 deg)
     rows = [brush.steady(fz=FZ, vx=20.0, a=A, b=B, alpha=a) for a in alphas]
     fy_ref, mz_ref = analytic(np.tan(alphas))
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
