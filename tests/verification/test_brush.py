@@ -41,7 +41,7 @@ def test_side_slip_matches_the_analytic_brush(bristles, record):
     at N = 100, 4e-6 at N = 400); limits 2e-4 (N = 100) and 2e-5 (N = 400) of
     mu Fz (and mu Fz a)."""
     brush = Brush(spec(bristles))
-    alphas = np.radians([0.1, 0.5, 1, 2, 3, 4, 6, 10])
+    alphas = np.radians([0.1, 0.5, 1, 2, 3, 4, 6, 10, 20, 30, 38, 45])  # to full sliding (38.7 deg)
     fy = np.array([steady(brush, alpha=a)["Fy"] for a in alphas])
     mz = np.array([steady(brush, alpha=a)["Mz"] for a in alphas])
     fy_ref, mz_ref = analytic(np.tan(alphas))
