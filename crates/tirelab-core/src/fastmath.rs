@@ -43,7 +43,7 @@ fn round(x: f64) -> f64 {
 fn horner<const N: usize>(c: &[f64; N], x: f64) -> f64 {
     let mut acc = c[0];
     for &k in &c[1..] {
-        acc = acc * x + k;
+        acc = acc.mul_add(x, k);
     }
     acc
 }
