@@ -794,6 +794,23 @@ impl MagicFormula {
 
     /// Steady-state evaluation of one point.
     pub fn evaluate(&self, u: &MfInput, mode: Mode) -> MfOutput {
+        #[cfg(target_arch = "x86_64")]
+        if is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has the feature evaluate_fma is compiled for.
+            return unsafe { self.evaluate_fma(u, mode) };
+        }
+        self.evaluate_one(u, mode)
+    }
+
+    /// The same with hardware fused multiply-add for the polynomials of fastmath.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn evaluate_fma(&self, u: &MfInput, mode: Mode) -> MfOutput {
+        self.evaluate_one(u, mode)
+    }
+
+    #[inline(always)]
+    fn evaluate_one(&self, u: &MfInput, mode: Mode) -> MfOutput {
         let p = &self.p;
         let x = self.point(&Batch::from(u), mode);
         let r0 = p.unloaded_radius;
