@@ -75,9 +75,7 @@ impl ThermalStepper {
 
     /// Cell temperatures, K, shape (ribs, sectors, nodes).
     fn temperatures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let (ny, ns, nz) = self.model.shape();
-        let a = PyArray1::from_vec(py, self.model.temperatures());
-        Ok(a.reshape([ny, ns, nz])?.into_any())
+        temperatures_array(py, &self.model)
     }
 
     fn node_depths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -94,11 +92,7 @@ impl ThermalStepper {
 
     /// Cumulative energies, J, keyed by Energy::NAMES.
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for (k, v) in Energy::NAMES.iter().zip(self.model.energy().as_array()) {
-            d.set_item(*k, v)?;
-        }
-        Ok(d)
+        energy_dict(py, &self.model)
     }
 
     fn energy_residual(&self) -> f64 {
@@ -119,6 +113,21 @@ impl ThermalStepper {
     fn inner_air_pressure(&self) -> f64 {
         self.model.inner_air_pressure()
     }
+}
+
+/// Cell temperatures of a thermal model, K, shape (ribs, sectors, nodes).
+fn temperatures_array<'py>(py: Python<'py>, m: &ThermalModel) -> PyResult<Bound<'py, PyAny>> {
+    let (ny, ns, nz) = m.shape();
+    Ok(PyArray1::from_vec(py, m.temperatures()).reshape([ny, ns, nz])?.into_any())
+}
+
+/// Cumulative energies of a thermal model, J, keyed by Energy::NAMES.
+fn energy_dict<'py>(py: Python<'py>, m: &ThermalModel) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in Energy::NAMES.iter().zip(m.energy().as_array()) {
+        d.set_item(*k, v)?;
+    }
+    Ok(d)
 }
 
 fn outputs_dict(py: Python<'_>, out: Outputs) -> PyResult<Bound<'_, PyDict>> {
@@ -203,17 +212,11 @@ impl CoupledStepper {
     }
 
     fn temperatures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model.thermal();
-        let (ny, ns, nz) = m.shape();
-        Ok(PyArray1::from_vec(py, m.temperatures()).reshape([ny, ns, nz])?.into_any())
+        temperatures_array(py, self.model.thermal())
     }
 
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for (k, v) in Energy::NAMES.iter().zip(self.model.thermal().energy().as_array()) {
-            d.set_item(*k, v)?;
-        }
-        Ok(d)
+        energy_dict(py, self.model.thermal())
     }
 
     fn node_layers(&self) -> Vec<usize> {
