@@ -22,7 +22,8 @@ from tirelab import _core, contract
 from tirelab.errors import ParameterError
 
 ROOTS = {"ThermalConfig": contract.ThermalConfig, "CoupledConfig": contract.CoupledConfig,
-         "BrushParams": contract.BrushParams, "MfParams": contract.MfParams}
+         "BrushParams": contract.BrushParams, "MfParams": contract.MfParams,
+         "WheelsConfig": contract.WheelsConfig}
 
 
 # -- a canonical form of JSON Schema ---------------------------------------------------------------------

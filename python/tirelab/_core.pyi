@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 __all__ = [
     "BRUSH_INPUTS", "BRUSH_OUTPUTS", "BrushStepper", "CoupledStepper", "ENERGY_TERMS", "INPUT_CHANNELS", "LAYER_NAMES",
     "MF_INPUTS", "MF_LIMIT_NAMES", "MF_OUTPUTS", "MF_VERTICAL_INPUTS", "MagicFormula", "MfStepper",
-    "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "WHEEL_INPUTS",
+    "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "WHEEL_INPUTS", "Wheels",
     "config_schema", "mf_parameter_names",
 ]
 
@@ -76,6 +76,7 @@ class ThermalStepper:
     def cell_count(self) -> int: ...
     @property
     def time(self) -> float: ...
+
     @property
     def inner_air_temperature(self) -> float: ...
     @property
@@ -160,3 +161,18 @@ class TirePairStepper:
     def dissipated_energy(self, tire: str) -> HeatEnergies: ...
     @property
     def time(self) -> float: ...
+
+@final
+class Wheels:
+    """Both wheels of a MuJoCo bike model: the road's forces into xfrc_applied."""
+    def __new__(cls, config_json: str) -> Wheels: ...
+    def apply(
+        self,
+        xpos: NDArray[np.float64],
+        xmat: NDArray[np.float64],
+        xipos: NDArray[np.float64],
+        cvel: NDArray[np.float64],
+        subtree_com: NDArray[np.float64],
+        qvel: NDArray[np.float64],
+        xfrc_applied: NDArray[np.float64],
+    ) -> tuple[float, float]: ...

@@ -286,3 +286,27 @@ def reported(where: str) -> Iterator[None]:
         first = e.errors()[0]
         key = ".".join(str(p) for p in first["loc"])
         raise ParameterError(f"{where}: {e.title}.{key}: {first['msg']}") from None
+
+
+# -- the wheels of a bike (tirelab_core::vehicle::{wheels, rolling}) -------------------------------------------------
+
+class WheelConfig(CoreModel):
+    #: The wheel's body and spin degree of freedom in the MuJoCo model.
+    body: int
+    spin_dof: int
+    unloaded_radius: float
+    #: 0 for a knife edge.
+    crown_radius: float
+
+
+class RigidRolling(CoreModel):
+    #: N/m, N s/m and N s/m.
+    stiffness: float
+    damping: float
+    creep: float
+
+
+class WheelsConfig(CoreModel):
+    front: WheelConfig
+    rear: WheelConfig
+    rigid_rolling: RigidRolling

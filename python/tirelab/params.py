@@ -164,8 +164,9 @@ class ParameterSet:
         relative to the folder of the file that names it; it then changes
         only some keys."""
         path = Path(name_or_path)
-        if not path.suffix and not path.exists() and len(path.parts) == 1:
-            path = cls.shipped() / f"{name_or_path}.yaml"
+        shipped = cls.shipped() / f"{name_or_path}.yaml"
+        if not path.exists() and len(path.parts) == 1 and (not path.suffix or shipped.is_file()):
+            path = shipped
             if not path.exists():
                 raise ParameterError(f"unknown {cls.KIND} '{name_or_path}'; shipped {cls.KIND}s: {', '.join(cls.names())}")
         if not path.exists():

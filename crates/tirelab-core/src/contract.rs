@@ -22,6 +22,7 @@ use crate::tire::CoupledConfig;
 use crate::mechanics::brush::BrushParams;
 use crate::mechanics::mf::MfParams;
 use crate::thermal::ThermalConfig;
+use crate::vehicle::wheels::WheelsConfig;
 use crate::ConfigError;
 
 /// Deserializes an `Option` field that must be present: `null` is `None`,
@@ -107,6 +108,7 @@ pub fn schemas() -> serde_json::Value {
         "CoupledConfig": schemars::schema_for!(CoupledConfig),
         "BrushParams": schemars::schema_for!(BrushParams),
         "MfParams": schemars::schema_for!(MfParams),
+        "WheelsConfig": schemars::schema_for!(WheelsConfig),
     })
 }
 

@@ -7,7 +7,7 @@
 //! as mappings of output name to array (`ENERGY_TERMS`, `TIRE_OUTPUTS`,
 //! ...). The stub `python/tirelab/_core.pyi` types all of it.
 
-use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -656,6 +656,73 @@ impl TirePairStepper {
     }
 }
 
+/// Both wheels of a MuJoCo bike model on a flat road: one call per step
+/// reads the bodies' state arrays of `mjData` and writes the road's forces
+/// on the wheels into its `xfrc_applied`.
+#[pyclass(module = "tirelab._core")]
+struct Wheels {
+    wheels: tirelab_core::vehicle::wheels::Wheels,
+}
+
+fn rows<'a>(a: &'a PyReadonlyArray2<'_, f64>, name: &str, width: usize, min_rows: usize) -> PyResult<&'a [f64]> {
+    use numpy::PyUntypedArrayMethods;
+    let shape = a.shape();
+    if shape[1] != width || shape[0] < min_rows {
+        return Err(value_error(format!("{name}: shape {shape:?}, expected at least {min_rows} rows of {width}")));
+    }
+    a.as_slice().map_err(|_| value_error(format!("{name}: not a C-contiguous array")))
+}
+
+#[pymethods]
+impl Wheels {
+    #[new]
+    fn new(config_json: &str) -> PyResult<Self> {
+        let cfg: tirelab_core::vehicle::wheels::WheelsConfig =
+            tirelab_core::contract::from_json("wheels", config_json).map_err(value_error)?;
+        Ok(Self { wheels: tirelab_core::vehicle::wheels::Wheels::new(&cfg).map_err(value_error)? })
+    }
+
+    /// Writes the road's force on each wheel (at its contact point) into
+    /// the wheels' rows of `xfrc_applied`; returns each wheel's deflection
+    /// into the road, m (front, rear; NaN where the wheel lies flat).
+    #[allow(clippy::too_many_arguments)]
+    fn apply(
+        &self,
+        xpos: PyReadonlyArray2<'_, f64>,
+        xmat: PyReadonlyArray2<'_, f64>,
+        xipos: PyReadonlyArray2<'_, f64>,
+        cvel: PyReadonlyArray2<'_, f64>,
+        subtree_com: PyReadonlyArray2<'_, f64>,
+        qvel: PyReadonlyArray1<'_, f64>,
+        mut xfrc_applied: PyReadwriteArray2<'_, f64>,
+    ) -> PyResult<(f64, f64)> {
+        use numpy::PyUntypedArrayMethods;
+        let (body, dof) = self.wheels.extent();
+        let n = body + 1;
+        let states = tirelab_core::vehicle::multibody::BodyStates {
+            xpos: rows(&xpos, "xpos", 3, n)?,
+            xmat: rows(&xmat, "xmat", 9, n)?,
+            xipos: rows(&xipos, "xipos", 3, n)?,
+            cvel: rows(&cvel, "cvel", 6, n)?,
+            root_com: {
+                let c = rows(&subtree_com, "subtree_com", 3, 2)?;
+                [c[3], c[4], c[5]]
+            },
+            qvel: qvel.as_slice().map_err(|_| value_error("qvel: not a C-contiguous array"))?,
+        };
+        if states.qvel.len() <= dof {
+            return Err(value_error(format!("qvel: {} entries, the wheels read entry {dof}", states.qvel.len())));
+        }
+        if xfrc_applied.shape() != [states.xpos.len() / 3, 6] {
+            return Err(value_error(format!("xfrc_applied: shape {:?}, expected [{}, 6]", xfrc_applied.shape(), states.xpos.len() / 3)));
+        }
+        let out = xfrc_applied.as_slice_mut().map_err(|_| value_error("xfrc_applied: not a C-contiguous array"))?;
+        let [f, r] = self.wheels.apply(&states, out);
+        let deflection = |c: Option<tirelab_core::vehicle::contact::Contact>| c.map_or(f64::NAN, |c| c.deflection);
+        Ok((deflection(f), deflection(r)))
+    }
+}
+
 /// Every coefficient name the Magic Formula reads, as in a `.tir` file.
 #[pyfunction]
 fn mf_parameter_names() -> Vec<&'static str> {
@@ -678,6 +745,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<BrushStepper>()?;
     m.add_class::<TireStepper>()?;
     m.add_class::<TirePairStepper>()?;
+    m.add_class::<Wheels>()?;
     m.add_function(wrap_pyfunction!(mf_parameter_names, m)?)?;
     m.add_function(wrap_pyfunction!(config_schema, m)?)?;
     m.add("INPUT_CHANNELS", INPUT_CHANNELS.to_vec())?;

@@ -22,7 +22,11 @@
 //! `(omega Re - vx) / |vx|` with the spin `omega` relative to the carrier and
 //! the effective rolling radius `Re` of the tire. The normal deflection `-(P -
 //! road).n` (positive pressed into the road, negative in the air) gives the
-//! load through the tire's radial stiffness.
+//! load through the tire's radial stiffness; its rate is `-v_P.n` (the
+//! lowest point of a surface of revolution moves as the carrier point under
+//! it). The wheel's own material point at the contact moves at `v_P + omega
+//! a x (P - c)`: its x and y parts are the sliding velocity of a rigid wheel
+//! (zero when it rolls without slipping).
 
 use crate::geometry::Geometry;
 
@@ -98,6 +102,10 @@ pub struct Contact {
     pub vy: f64,
     /// Spin relative to the carrier, rad/s.
     pub spin: f64,
+    /// Rate of the deflection, m/s.
+    pub rate: f64,
+    /// Velocity of the wheel's material point at the contact along x and y, m/s.
+    pub sliding: [f64; 2],
 }
 
 /// The speed below which the slip ratio's denominator is held (a standing
@@ -132,7 +140,9 @@ pub fn contact(g: &Geometry, w: &WheelPose, road: &Road) -> Option<Contact> {
     // contact is where it meets the road.
     let deflection = road.height - dot(point, n);
     let on_road = add(point, scaled(n, deflection));
-    let v_point = add(w.velocity, cross(w.carrier_rate, add(on_road, scaled(w.centre, -1.0))));
+    let lever = add(on_road, scaled(w.centre, -1.0));
+    let v_point = add(w.velocity, cross(w.carrier_rate, lever));
+    let v_material = add(v_point, scaled(cross(a, lever), w.spin));
     Some(Contact {
         point: on_road,
         x,
@@ -144,6 +154,8 @@ pub fn contact(g: &Geometry, w: &WheelPose, road: &Road) -> Option<Contact> {
         vx: dot(v_point, x),
         vy: dot(v_point, y),
         spin: w.spin,
+        rate: -dot(v_point, n),
+        sliding: [dot(v_material, x), dot(v_material, y)],
     })
 }
 
@@ -212,6 +224,21 @@ mod tests {
         assert!((c.slip_ratio(0.295) - (52.0 * 0.295 - 15.0) / 15.0).abs() < 1e-14);
         let standing = Contact { vx: 0.0, vy: 0.0, ..c };
         assert!(standing.slip_ratio(0.3).is_finite() && standing.slip_angle() == 0.0);
+    }
+
+    /// A wheel of loaded radius r rolling at spin V / r does not slide; its
+    /// centre sinking at w raises the deflection at w.
+    #[test]
+    fn a_rolling_wheel_does_not_slide_and_sinking_raises_the_deflection() {
+        let (v, r) = (12.0, 0.297);
+        let w = WheelPose { velocity: [v, 0.5, -0.2], carrier_rate: [0.0, 0.0, 0.0], spin: v / r, ..pose([0.0, 0.0, r], [0.0, 1.0, 0.0]) };
+        let c = contact(&G, &w, &Road::default()).unwrap();
+        assert!(c.sliding[0].abs() < 1e-13 && (c.sliding[1] - 0.5).abs() < 1e-15, "{:?}", c.sliding);
+        assert!((c.rate - 0.2).abs() < 1e-15);
+        // A roll rate p about the centre moves the contact (r below) sideways at p r.
+        let rolling = WheelPose { carrier_rate: [0.3, 0.0, 0.0], ..w };
+        let c = contact(&G, &rolling, &Road::default()).unwrap();
+        assert!((c.sliding[1] - (0.5 + 0.3 * r)).abs() < 1e-14);
     }
 
     #[test]

@@ -1,0 +1,163 @@
+"""The bike's multibody model on MuJoCo, generated from its data (no XML
+file to keep in step with the YAML).
+
+The tree: the rear frame, free in space (the rider welded to it); on it the
+swingarm, a hinge at the pivot with the rear spring and damper through the
+linkage, carrying the rear wheel; the steering, a hinge on the steering
+axis, carrying the fork lowers on a slide along that axis (the front spring
+and damper), which carry the front wheel. A benchmark bike has neither
+swingarm nor slide: its wheels hang on the rear frame and the steering.
+Every body's frame is parallel to the world's at the reference position,
+with its origin at its joint. MuJoCo's own contacts are off: the road acts
+through the wheels' contact model in the core (`_core.Wheels`), one call
+per step for both wheels.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _core
+from .. import contract as core
+from .bike import Bike, Placed
+
+#: The road's gravity, m/s^2 (Meijaard et al. 2007 use 9.81).
+GRAVITY = 9.81
+
+
+def _vec(v) -> str:
+    return " ".join(f"{x:.17g}" for x in v)
+
+
+def _inertial(p: Placed, origin: np.ndarray) -> str:
+    i = p.inertia
+    full = [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
+    return f'<inertial pos="{_vec(p.com - origin)}" mass="{p.mass:.17g}" fullinertia="{_vec(full)}"/>'
+
+
+@dataclass(frozen=True)
+class Springs:
+    """The suspension as MuJoCo joint springs: stiffness, spring reference
+    (the joint position of zero spring force), damping and range, for the
+    fork slide (m, compression positive) and the swingarm hinge (rad, the
+    rear axle rising positive)."""
+
+    fork: tuple[float, float, float, tuple[float, float]]
+    swingarm: tuple[float, float, float, tuple[float, float]]
+
+
+def springs(bike: Bike) -> Springs:
+    """At the reference stroke each joint is at 0. The fork's spring pushes
+    `preload + rate * stroke` along the axis. The rear shock's rate,
+    preload and damping reach the wheel divided by the linkage ratio (its
+    square for rate and damping), and the swingarm's hinge sees them times
+    the arm's horizontal length (squared): a constant ratio and small
+    swingarm angles."""
+    f, r = bike.spec.suspension.front, bike.spec.suspension.rear
+    fork = (f.rate, -(f.preload / f.rate + f.reference_stroke), f.damping,
+            (-f.reference_stroke, f.travel - f.reference_stroke))
+    arm = float(bike.side_view.pivot[0] - bike.side_view.rear_axle[0])
+    wheel_rate, wheel_preload = r.rate / r.linkage_ratio ** 2, r.preload / r.linkage_ratio
+    k = wheel_rate * arm ** 2
+    ref = r.reference_stroke / arm
+    swingarm = (k, -(wheel_preload * arm / k + ref), r.damping / r.linkage_ratio ** 2 * arm ** 2,
+                (-ref, (r.travel - r.reference_stroke) / arm))
+    return Springs(fork=fork, swingarm=swingarm)
+
+
+def _spring(name: str, kind: str, axis, spring) -> str:
+    stiffness, ref, damping, (low, high) = spring
+    return (f'<joint name="{name}" type="{kind}" axis="{_vec(axis)}" stiffness="{stiffness:.17g}" '
+            f'springref="{ref:.17g}" damping="{damping:.17g}" range="{low:.17g} {high:.17g}"/>')
+
+
+def mjcf(bike: Bike, *, timestep: float, integrator: str = "implicitfast") -> str:
+    """The MJCF text of the bike's model."""
+    sv, bodies = bike.side_view, bike.bodies()
+    full = bike.spec.model == "full"
+    up = np.array([sv.steering_axis[0], 0.0, sv.steering_axis[1]])
+    pivot, h = np.array([0.0, 0.0, sv.pivot[1]]), np.array([sv.steering_axis_point[0], 0.0, sv.steering_axis_point[1]])
+    rear_axle = np.array([sv.rear_axle[0], 0.0, sv.rear_axle[1]])
+    front_axle = np.array([sv.front_axle[0], 0.0, sv.front_axle[1]])
+    s = springs(bike) if full else None
+
+    def wheel(end: str, origin: np.ndarray, parent: np.ndarray) -> str:
+        return (f'<body name="{end}_wheel" pos="{_vec(origin - parent)}">'
+                f'<joint name="{end}_spin" type="hinge" axis="0 1 0"/>{_inertial(bodies[f"{end}_wheel"], origin)}</body>')
+
+    rider = (f'<body name="rider">{_inertial(bodies["rider"], np.zeros(3))}</body>' if "rider" in bodies else "")
+    if full:
+        rear = (f'<body name="swingarm" pos="{_vec(pivot)}">{_spring("swingarm", "hinge", [0, 1, 0], s.swingarm)}'
+                f'{_inertial(bodies["swingarm"], pivot)}{wheel("rear", rear_axle, pivot)}</body>')
+        front = (f'<body name="fork_lowers" pos="{_vec(front_axle - h)}">{_spring("fork", "slide", up, s.fork)}'
+                 f'{_inertial(bodies["fork_lowers"], front_axle)}{wheel("front", front_axle, front_axle)}</body>')
+    else:
+        rear, front = wheel("rear", rear_axle, np.zeros(3)), wheel("front", front_axle, h)
+    return f"""<mujoco model="{bike.name}">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{timestep:.17g}" integrator="{integrator}" gravity="0 0 {-GRAVITY}"><flag contact="disable"/></option>
+  <worldbody>
+    <body name="rear_frame"><freejoint name="root"/>{_inertial(bodies["rear_frame"], np.zeros(3))}{rider}{rear}
+      <body name="steering" pos="{_vec(h)}"><joint name="steer" type="hinge" axis="{_vec(up)}"/>
+        {_inertial(bodies["steering"], h)}{front}</body>
+    </body>
+  </worldbody>
+</mujoco>"""
+
+
+class Multibody:
+    """A bike's MuJoCo model and data, with the road acting on its wheels
+    through `contact` (the rigid rolling law, for now). Degrees of freedom
+    by name in `dof` (the free joint's are x, y, z, roll, pitch, yaw: linear
+    velocity in the world frame, angular in the rear frame's)."""
+
+    def __init__(self, bike: Bike, *, contact: core.RigidRolling, timestep: float = 1e-3,
+                 integrator: str = "implicitfast"):
+        import mujoco
+
+        self.mujoco = mujoco
+        self.bike = bike
+        self.model = mujoco.MjModel.from_xml_string(mjcf(bike, timestep=timestep, integrator=integrator))
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.dof = dict(zip(("x", "y", "z", "roll", "pitch", "yaw"), range(6)))
+        for j in range(1, m.njnt):
+            self.dof[m.joint(j).name] = int(m.jnt_dofadr[j])
+        crown = {end: (t.spec.geometry.crown_radius if t is not None else 0.0) for end, t in bike.tires.items()}
+        config = core.WheelsConfig(**{
+            end: core.WheelConfig(body=m.body(f"{end}_wheel").id, spin_dof=self.dof[f"{end}_spin"],
+                                  unloaded_radius=bike.radii[end], crown_radius=crown[end])
+            for end in ("front", "rear")}, rigid_rolling=contact)
+        self.wheels = _core.Wheels(config.to_json())
+
+    def apply_road(self) -> tuple[float, float]:
+        """The road's forces on the wheels into `xfrc_applied`, from the
+        positions and velocities MuJoCo has computed; each wheel's deflection."""
+        d = self.data
+        return self.wheels.apply(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.qvel, d.xfrc_applied)
+
+    def accelerations(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+        """qacc at the state (qpos, qvel), the road's forces included."""
+        mj, m, d = self.mujoco, self.model, self.data
+        d.qpos[:], d.qvel[:] = qpos, qvel
+        mj.mj_fwdPosition(m, d)
+        mj.mj_fwdVelocity(m, d)
+        self.apply_road()
+        mj.mj_forward(m, d)
+        return d.qacc.copy()
+
+    def step(self):
+        """One step of the integrator, the road's forces held over it."""
+        mj, m, d = self.mujoco, self.model, self.data
+        mj.mj_step1(m, d)
+        self.apply_road()
+        mj.mj_step2(m, d)
+
+    def perturbed(self, qpos: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """qpos moved by the tangent vector dq (nv), through the free joint's quaternion."""
+        out = qpos.copy()
+        self.mujoco.mj_integratePos(self.model, out, dq, 1.0)
+        return out
+

@@ -1,0 +1,118 @@
+"""Bikes as data: the shipped bikes, what their geometry gives, their
+MuJoCo model at rest, and the one-line errors of a bad bike file."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from tirelab import contract as core
+from tirelab.errors import ParameterError
+from tirelab.vehicle import Bike
+from tirelab.vehicle.multibody import GRAVITY, Multibody
+
+SHIPPED = ("meijaard_benchmark", "pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526")
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_bikes_load(name):
+    bike = Bike.load(name)
+    assert bike.name == name
+    assert set(bike.describe()) >= {"trail", "wheelbase", "mass"}
+
+
+def test_trail_and_wheelbase_follow_the_geometry():
+    """Trail (R_f sin(e) - d) / cos(e) (Cossalter, Motorcycle Dynamics,
+    ch. 1); the paper's variants: a steeper fork turns the steering axis
+    about its point on the frame, a longer swingarm moves only the rear
+    axle back."""
+    base, fork, arm = (Bike.load(n) for n in SHIPPED[1:])
+    for bike in (base, fork, arm):
+        g = bike.spec.geometry
+        rf, e = bike.radii["front"], g.caster_angle
+        assert bike.trail == pytest.approx((rf * math.sin(e) - g.fork_offset) / math.cos(e), abs=1e-12)
+    assert base.wheelbase == pytest.approx(1.2907, abs=5e-4)  # the paper's Table 1: 1290 +- 77 mm
+    assert abs(fork.wheelbase - 1.290) < 0.077 and abs(arm.wheelbase - 1.290) < 0.077
+    drop = base.spec.geometry.pivot_height - base.radii["rear"]
+    assert arm.wheelbase - base.wheelbase == pytest.approx(
+        math.sqrt(0.526 ** 2 - drop ** 2) - math.sqrt(0.506 ** 2 - drop ** 2), abs=1e-12)
+    assert fork.trail > base.trail and fork.wheelbase > base.wheelbase
+    assert base.mass == pytest.approx(110 + 65)  # the paper's 110 kg bike and the assumed rider
+
+
+def test_a_full_bike_rests_on_its_springs():
+    """At rest on a stiff road: the road carries the weight, the front wheel
+    its moment share about the rear contact, and the fork spring the front
+    load along the axis less the weight of what it carries (statics,
+    independent of the integrator)."""
+    bike = Bike.load("pre_moto3")
+    k = 2e5
+    mb = Multibody(bike, contact=core.RigidRolling(stiffness=k, damping=3e3, creep=3e3), timestep=5e-4)
+    m, d = mb.model, mb.data
+    for _ in range(8000):
+        mb.step()
+    rolling = [mb.dof[n] for n in ("x", "front_spin", "rear_spin")]  # free to roll: no brake holds it
+    assert np.abs(np.delete(d.qvel, rolling)).max() < 1e-9
+    front, rear = mb.apply_road()
+    fz_front, fz_rear = k * front, k * rear
+    weight = bike.mass * GRAVITY
+    assert fz_front + fz_rear == pytest.approx(weight, rel=1e-6)
+    x_rear, x_front, x_com = d.xpos[m.body("rear_wheel").id][0], d.xpos[m.body("front_wheel").id][0], d.subtree_com[1][0]
+    assert fz_front == pytest.approx(weight * (x_com - x_rear) / (x_front - x_rear), rel=1e-4)
+    up = d.xmat[m.body("steering").id].reshape(3, 3) @ np.array(m.jnt_axis[m.joint("fork").id])
+    q, q0, kf = d.qpos[m.jnt_qposadr[m.joint("fork").id]], m.qpos_spring[m.jnt_qposadr[m.joint("fork").id]], m.jnt_stiffness[m.joint("fork").id]
+    carried = (bike.spec.wheels.front.mass + bike.spec.bodies.fork_lowers.mass) * GRAVITY
+    assert -kf * (q - q0) + (fz_front - carried) * up[2] == pytest.approx(0.0, abs=1e-6 * weight)
+    # The spring is preload + rate * stroke (stroke from full extension).
+    f = bike.spec.suspension.front
+    assert kf * (q - q0) == pytest.approx(f.preload + f.rate * (f.reference_stroke + q), rel=1e-12)
+
+
+# -- bad bike files: one line naming the file and the key -----------------------------------------------
+
+def write_variant(tmp_path: Path, changes: dict, base="pre_moto3") -> Path:
+    path = tmp_path / "bike.yaml"
+    path.write_text(yaml.safe_dump({"base": base, **changes}))
+    return path
+
+
+@pytest.mark.parametrize("changes, key, message", [
+    ({"geometry": {"caster_angle": "60 deg"}}, "geometry.caster_angle", "60.0 deg: a steering axis between"),
+    ({"geometry": {"fork_offset": "30 kg"}}, "geometry.fork_offset", "30 kg"),
+    ({"geometry": {"steering_axis_point": ["-150 mm", "850 mm"]}}, "geometry.steering_axis_point", "the wheels overlap"),
+    ({"geometry": {"fork_offset": "150 mm"}}, "geometry.fork_offset", "below geometry.minimum_trail"),
+    ({"geometry": {"pivot_height": "900 mm"}}, "geometry.pivot_height", "within the swingarm's length"),
+    ({"rider": {"com": ["2000 mm", "850 mm"]}}, "bodies", "outside the wheelbase"),
+    ({"rider": {"com": ["80 mm", "-50 mm"]}}, "rider.com", "above the road"),
+    ({"bodies": {"steering": {"inertia": {"xx": "0.1 kg*m^2", "yy": "0.1 kg*m^2", "zz": "0.5 kg*m^2"}}}},
+     "bodies.steering.inertia", "no rigid body"),
+    ({"suspension": {"front": {"reference_stroke": "200 mm"}}}, "suspension.front.reference_stroke", "beyond"),
+    ({"wheels": {"front": {"tire": "no_such_tire"}}}, "wheels.front.tire", "unknown tire"),
+    ({"brakes": {"front_share": 1.5}}, "brakes.front_share", "less than or equal to 1"),
+    ({"geometry": {"castor_angle": "20 deg"}}, "geometry.castor_angle", "Extra inputs"),
+])
+def test_a_bad_bike_is_one_line_naming_file_and_key(tmp_path, changes, key, message):
+    path = write_variant(tmp_path, changes)
+    with pytest.raises(ParameterError) as e:
+        Bike.load(path)
+    text = str(e.value)
+    assert "\n" not in text and str(path) in text and f"'{key}'" in text and message in text, text
+
+
+def test_a_missing_section_and_a_benchmark_with_springs_are_refused(tmp_path):
+    raw = yaml.safe_load((Path(Bike.shipped()) / "pre_moto3.yaml").read_text())
+    del raw["suspension"]
+    path = tmp_path / "nosprings.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ParameterError, match="a full bike needs suspension"):
+        Bike.load(path)
+    springs = yaml.safe_load((Path(Bike.shipped()) / "pre_moto3.yaml").read_text())["suspension"]
+    with pytest.raises(ParameterError, match="benchmark bike is rigid.*remove suspension"):
+        Bike.load(write_variant(tmp_path, {"suspension": springs}, base="meijaard_benchmark"))
+
+
+def test_an_unknown_bike_lists_the_shipped_ones():
+    with pytest.raises(ParameterError, match="unknown bike 'moto4'.*pre_moto3"):
+        Bike.load("moto4")
