@@ -116,3 +116,21 @@ def test_a_missing_section_and_a_benchmark_with_springs_are_refused(tmp_path):
 def test_an_unknown_bike_lists_the_shipped_ones():
     with pytest.raises(ParameterError, match="unknown bike 'moto4'.*pre_moto3"):
         Bike.load("moto4")
+
+
+def test_the_core_wheels_refuse_a_bad_config_and_bad_arrays():
+    from tirelab import _core
+
+    bike = Bike.load("meijaard_benchmark")
+    mb = Multibody(bike, contact=core.RigidRolling(stiffness=1e6, damping=0.0, creep=1e6))
+    from tirelab.vehicle.multibody import wheels_config
+
+    cfg = wheels_config(bike, mb.model, core.RigidRolling(stiffness=1e6, damping=0.0, creep=1e6))
+    bad = cfg.model_copy(update={"front": cfg.front.model_copy(update={"crown_radius": 0.5})})
+    with pytest.raises(ValueError, match="wheels.front.crown_radius"):
+        _core.Wheels(bad.to_json())
+    d = mb.data
+    with pytest.raises(ValueError, match="xfrc_applied: shape"):
+        mb.wheels.apply(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.qvel, np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="xmat: shape"):
+        mb.wheels.apply(d.xpos, d.xmat[:2], d.xipos, d.cvel, d.subtree_com, d.qvel, d.xfrc_applied)

@@ -20,6 +20,8 @@ import tirelab
 from helpers import constant_telemetry
 from tirelab import _core, contract
 from tirelab.errors import ParameterError
+from tirelab.vehicle import Bike
+from tirelab.vehicle.multibody import Multibody, wheels_config
 
 ROOTS = {"ThermalConfig": contract.ThermalConfig, "CoupledConfig": contract.CoupledConfig,
          "BrushParams": contract.BrushParams, "MfParams": contract.MfParams,
@@ -173,6 +175,8 @@ def built_configs():
                                             "reference_temperature": "20 degC", "master_curve": [[-6, 0.6], [6, 1.2]]}})
     yield "CoupledConfig", tirelab.coupled.mechanics_config(wlf, "brush", coupled=False)
     yield "MfParams", tirelab.MagicFormula.load("MagicFormula62_Parameters").params
+    mb = Multibody(Bike.load("pre_moto3"), contact=contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
+    yield "WheelsConfig", wheels_config(mb.bike, mb.model, contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
 
 
 def test_what_the_builders_send_fits_the_core_and_is_accepted():
@@ -187,6 +191,8 @@ def test_what_the_builders_send_fits_the_core_and_is_accepted():
             _core.BrushStepper(model.to_json())
         elif root == "MfParams":
             _core.MagicFormula(model.to_json())
+        elif root == "WheelsConfig":
+            _core.Wheels(model.to_json())
     assert seen == set(ROOTS)
 
 

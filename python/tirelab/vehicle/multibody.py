@@ -107,6 +107,19 @@ def mjcf(bike: Bike, *, timestep: float, integrator: str = "implicitfast") -> st
 </mujoco>"""
 
 
+def wheels_config(bike: Bike, model, contact: core.RigidRolling) -> core.WheelsConfig:
+    """What the core's wheels read: each wheel's body and spin degree of
+    freedom in `model` (a MuJoCo model of `bike`) and its section."""
+    def wheel(end: str) -> core.WheelConfig:
+        tire = bike.tires[end]
+        return core.WheelConfig(body=model.body(f"{end}_wheel").id,
+                                spin_dof=int(model.jnt_dofadr[model.joint(f"{end}_spin").id]),
+                                unloaded_radius=bike.radii[end],
+                                crown_radius=tire.spec.geometry.crown_radius if tire is not None else 0.0)
+
+    return core.WheelsConfig(front=wheel("front"), rear=wheel("rear"), rigid_rolling=contact)
+
+
 class Multibody:
     """A bike's MuJoCo model and data, with the road acting on its wheels
     through `contact` (the rigid rolling law, for now). Degrees of freedom
@@ -125,11 +138,7 @@ class Multibody:
         self.dof = dict(zip(("x", "y", "z", "roll", "pitch", "yaw"), range(6)))
         for j in range(1, m.njnt):
             self.dof[m.joint(j).name] = int(m.jnt_dofadr[j])
-        crown = {end: (t.spec.geometry.crown_radius if t is not None else 0.0) for end, t in bike.tires.items()}
-        config = core.WheelsConfig(**{
-            end: core.WheelConfig(body=m.body(f"{end}_wheel").id, spin_dof=self.dof[f"{end}_spin"],
-                                  unloaded_radius=bike.radii[end], crown_radius=crown[end])
-            for end in ("front", "rear")}, rigid_rolling=contact)
+        config = wheels_config(bike, m, contact)
         self.wheels = _core.Wheels(config.to_json())
 
     def apply_road(self) -> tuple[float, float]:
