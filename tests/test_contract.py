@@ -25,7 +25,7 @@ from tirelab.vehicle.multibody import Multibody, wheels_config
 
 ROOTS = {"ThermalConfig": contract.ThermalConfig, "CoupledConfig": contract.CoupledConfig,
          "BrushParams": contract.BrushParams, "MfParams": contract.MfParams,
-         "WheelsConfig": contract.WheelsConfig}
+         "WheelsConfig": contract.WheelsConfig, "BikeConfig": contract.BikeConfig}
 
 
 # -- a canonical form of JSON Schema ---------------------------------------------------------------------
@@ -177,6 +177,9 @@ def built_configs():
     yield "MfParams", tirelab.MagicFormula.load("MagicFormula62_Parameters").params
     mb = Multibody(Bike.load("pre_moto3"), contact=contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
     yield "WheelsConfig", wheels_config(mb.bike, mb.model, contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
+    from tirelab.vehicle import maneuvers, ride
+
+    yield "BikeConfig", ride._config(mb.bike, mb, maneuvers.straight(length="10 m"), ride.DEFAULT_GAINS, 298.0, 308.0, 0.01)
 
 
 def test_what_the_builders_send_fits_the_core_and_is_accepted():
@@ -193,6 +196,10 @@ def test_what_the_builders_send_fits_the_core_and_is_accepted():
             _core.MagicFormula(model.to_json())
         elif root == "WheelsConfig":
             _core.Wheels(model.to_json())
+        elif root == "BikeConfig":
+            front, rear = (tirelab.coupled._component_configs(e, "mf", True, True, 2, 0.1, 298.0, 1e-3)
+                           for e in ("front_120_70_ZR17", "rear_180_55_ZR17"))
+            _core.BikeStepper(model.to_json(), front[1], front[2], rear[1], rear[2], 0.0)
     assert seen == set(ROOTS)
 
 

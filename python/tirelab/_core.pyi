@@ -14,12 +14,14 @@ from numpy.typing import NDArray
 __all__ = [
     "BRUSH_INPUTS", "BRUSH_OUTPUTS", "BrushStepper", "CoupledStepper", "ENERGY_TERMS", "INPUT_CHANNELS", "LAYER_NAMES",
     "MF_INPUTS", "MF_LIMIT_NAMES", "MF_OUTPUTS", "MF_VERTICAL_INPUTS", "MagicFormula", "MfStepper",
-    "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "WHEEL_INPUTS", "Wheels",
+    "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "VEHICLE_CHANNELS", "WHEEL_INPUTS", "Wheels", "BikeStepper",
     "config_schema", "mf_parameter_names",
 ]
 
 #: Input channels of the thermal and coupled steppers (a series also has `t`).
 INPUT_CHANNELS: list[str]
+#: The channels a ride records of the vehicle (`BikeStepper.records`).
+VEHICLE_CHANNELS: list[str]
 #: Layers from the tread surface inwards.
 LAYER_NAMES: list[str]
 #: Cumulative energy terms, J.
@@ -176,3 +178,34 @@ class Wheels:
         qvel: NDArray[np.float64],
         xfrc_applied: NDArray[np.float64],
     ) -> tuple[float, float]: ...
+
+@final
+class BikeStepper:
+    """A whole bike's forces per step: rider, both coupled tires, drive, brakes, aero."""
+    def __new__(
+        cls, config_json: str, front_thermal_json: str, front_coupled_json: str, rear_thermal_json: str,
+        rear_coupled_json: str, t0: float
+    ) -> BikeStepper: ...
+    def step(
+        self,
+        xpos: NDArray[np.float64],
+        xmat: NDArray[np.float64],
+        xipos: NDArray[np.float64],
+        cvel: NDArray[np.float64],
+        subtree_com: NDArray[np.float64],
+        qpos: NDArray[np.float64],
+        qvel: NDArray[np.float64],
+        qfrc_applied: NDArray[np.float64],
+        xfrc_applied: NDArray[np.float64],
+        dt: float,
+    ) -> tuple[float, str] | None: ...
+    def records(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+    def dissipated_energy(self, tire: str) -> HeatEnergies: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def station(self) -> float: ...
+    @property
+    def path_length(self) -> float: ...
+    @property
+    def finished(self) -> bool: ...

@@ -310,3 +310,69 @@ class WheelsConfig(CoreModel):
     front: WheelConfig
     rear: WheelConfig
     rigid_rolling: RigidRolling
+
+
+# -- a bike's forces and its rider (tirelab_core::vehicle::{bike, rider}) --------------------------------------------
+
+#: A point or vector in 3-D, as the core's [f64; 3].
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+
+
+class Path(CoreModel):
+    #: Arc length between samples, m; the points, m; the target speed at each, m/s.
+    ds: float
+    x: list[float]
+    y: list[float]
+    speed: list[float]
+
+
+class RiderGains(CoreModel):
+    preview: float
+    min_preview_distance: float
+    roll: float
+    roll_rate: float
+    steer_rate: float
+    speed: float
+    speed_integral: float
+    max_lean: float
+
+
+class DriveConfig(CoreModel):
+    #: In the rear frame body's frame, m.
+    gearbox_sprocket_centre: Vec3
+    gearbox_sprocket_radius: float
+    rear_sprocket_radius: float
+    max_wheel_torque: float
+
+
+class BrakesConfig(CoreModel):
+    front_share: float
+    max_wheel_torque: float
+
+
+class AeroConfig(CoreModel):
+    drag_area: float
+    lift_area: float
+    air_density: float
+    centre_of_pressure: Vec3
+
+
+class BikeConfig(CoreModel):
+    front: WheelConfig
+    rear: WheelConfig
+    rear_frame_body: int
+    steer_dof: int
+    steer_qpos: int
+    fork_qpos: int
+    swingarm_qpos: int
+    drive: DriveConfig
+    brakes: BrakesConfig
+    aero: AeroConfig
+    path: Path
+    gains: RiderGains
+    t_air: float
+    t_track: float
+    gravity: float
+    crash_roll: float
+    max_path_error: float
+    record_interval: float

@@ -22,6 +22,7 @@ use crate::tire::CoupledConfig;
 use crate::mechanics::brush::BrushParams;
 use crate::mechanics::mf::MfParams;
 use crate::thermal::ThermalConfig;
+use crate::vehicle::bike::BikeConfig;
 use crate::vehicle::wheels::WheelsConfig;
 use crate::ConfigError;
 
@@ -109,6 +110,7 @@ pub fn schemas() -> serde_json::Value {
         "BrushParams": schemars::schema_for!(BrushParams),
         "MfParams": schemars::schema_for!(MfParams),
         "WheelsConfig": schemars::schema_for!(WheelsConfig),
+        "BikeConfig": schemars::schema_for!(BikeConfig),
     })
 }
 

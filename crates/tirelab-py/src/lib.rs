@@ -723,6 +723,115 @@ impl Wheels {
     }
 }
 
+/// A whole bike's forces, one call per step: the rider, both coupled tires
+/// on the road, drive, brakes and aero, from and into a MuJoCo model's data.
+#[pyclass(module = "tirelab._core")]
+struct BikeStepper {
+    bike: tirelab_core::vehicle::bike::BikeModel,
+}
+
+#[pymethods]
+impl BikeStepper {
+    #[new]
+    fn new(config_json: &str, front_thermal_json: &str, front_coupled_json: &str, rear_thermal_json: &str, rear_coupled_json: &str, t0: f64) -> PyResult<Self> {
+        let cfg: tirelab_core::vehicle::bike::BikeConfig = tirelab_core::contract::from_json("bike", config_json).map_err(value_error)?;
+        let front = component(front_thermal_json, front_coupled_json, t0).map_err(|e| value_error(format!("front: {e}")))?;
+        let rear = component(rear_thermal_json, rear_coupled_json, t0).map_err(|e| value_error(format!("rear: {e}")))?;
+        Ok(Self { bike: tirelab_core::vehicle::bike::BikeModel::new(cfg, front, rear).map_err(value_error)? })
+    }
+
+    /// The bike's forces over the next step `dt` into `qfrc_applied` and
+    /// `xfrc_applied`, from the state MuJoCo computed (after `mj_step1`);
+    /// None, or (t, reason) once the ride has crashed.
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        xpos: PyReadonlyArray2<'_, f64>,
+        xmat: PyReadonlyArray2<'_, f64>,
+        xipos: PyReadonlyArray2<'_, f64>,
+        cvel: PyReadonlyArray2<'_, f64>,
+        subtree_com: PyReadonlyArray2<'_, f64>,
+        qpos: PyReadonlyArray1<'_, f64>,
+        qvel: PyReadonlyArray1<'_, f64>,
+        mut qfrc_applied: numpy::PyReadwriteArray1<'_, f64>,
+        mut xfrc_applied: PyReadwriteArray2<'_, f64>,
+        dt: f64,
+    ) -> PyResult<Option<(f64, String)>> {
+        let n = body_count(&xpos)?;
+        let states = tirelab_core::vehicle::multibody::BodyStates {
+            xpos: rows(&xpos, "xpos", 3, n)?,
+            xmat: rows(&xmat, "xmat", 9, n)?,
+            xipos: rows(&xipos, "xipos", 3, n)?,
+            cvel: rows(&cvel, "cvel", 6, n)?,
+            root_com: {
+                let c = rows(&subtree_com, "subtree_com", 3, 2)?;
+                [c[3], c[4], c[5]]
+            },
+            qvel: qvel.as_slice().map_err(|_| value_error("qvel: not a C-contiguous array"))?,
+        };
+        let qpos = qpos.as_slice().map_err(|_| value_error("qpos: not a C-contiguous array"))?;
+        let qfrc = qfrc_applied.as_slice_mut().map_err(|_| value_error("qfrc_applied: not a C-contiguous array"))?;
+        if qfrc.len() != states.qvel.len() {
+            return Err(value_error("qfrc_applied: not the length of qvel"));
+        }
+        let xfrc = xfrc_applied.as_slice_mut().map_err(|_| value_error("xfrc_applied: not a C-contiguous array"))?;
+        if xfrc.len() != 6 * n {
+            return Err(value_error("xfrc_applied: not 6 per body"));
+        }
+        let crash = self.bike.step(&states, qpos, qfrc, xfrc, dt).map_err(step_error)?;
+        Ok(crash.map(|c| (c.t, c.reason.clone())))
+    }
+
+    /// The recorded channels: the vehicle's (VEHICLE_CHANNELS) and each
+    /// tire's (RIDE_TIRE_CHANNELS), one row per record.
+    fn records<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let b = &self.bike;
+        (b.vehicle.clone().into_pyarray(py), b.tires[0].clone().into_pyarray(py), b.tires[1].clone().into_pyarray(py))
+    }
+
+    /// Cumulative energies of one tire ("front" or "rear"): dissipated by its mechanics, J.
+    fn dissipated_energy<'py>(&self, py: Python<'py>, tire: &str) -> PyResult<Bound<'py, PyDict>> {
+        let rear = match tire {
+            "front" => false,
+            "rear" => true,
+            _ => return Err(value_error(format!("tire '{tire}': 'front' or 'rear'"))),
+        };
+        energies_dict(py, self.bike.tire(rear).dissipated_energy())
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.bike.time()
+    }
+
+    /// Arc length along the path at the nearest point, and the path's length, m.
+    #[getter]
+    fn station(&self) -> f64 {
+        self.bike.station()
+    }
+
+    #[getter]
+    fn path_length(&self) -> f64 {
+        self.bike.path_length()
+    }
+
+    /// The rider's preview has reached the path's end: the maneuver is over.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.bike.finished()
+    }
+}
+
+/// The number of bodies: the rows of MuJoCo's (nbody, 3) `xpos`.
+fn body_count(xpos: &PyReadonlyArray2<'_, f64>) -> PyResult<usize> {
+    use numpy::PyUntypedArrayMethods;
+    let shape = xpos.shape();
+    if shape[1] != 3 {
+        return Err(value_error(format!("xpos: shape {shape:?}, expected rows of 3")));
+    }
+    Ok(shape[0])
+}
+
 /// Every coefficient name the Magic Formula reads, as in a `.tir` file.
 #[pyfunction]
 fn mf_parameter_names() -> Vec<&'static str> {
@@ -746,6 +855,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<TireStepper>()?;
     m.add_class::<TirePairStepper>()?;
     m.add_class::<Wheels>()?;
+    m.add_class::<BikeStepper>()?;
+    m.add("VEHICLE_CHANNELS", tirelab_core::vehicle::bike::VehicleRecord::NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(mf_parameter_names, m)?)?;
     m.add_function(wrap_pyfunction!(config_schema, m)?)?;
     m.add("INPUT_CHANNELS", INPUT_CHANNELS.to_vec())?;

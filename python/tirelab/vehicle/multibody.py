@@ -121,12 +121,13 @@ def wheels_config(bike: Bike, model, contact: core.RigidRolling) -> core.WheelsC
 
 
 class Multibody:
-    """A bike's MuJoCo model and data, with the road acting on its wheels
-    through `contact` (the rigid rolling law, for now). Degrees of freedom
+    """A bike's MuJoCo model and data; with `contact`, the road acts on its
+    wheels through the rigid rolling law (`apply_road`; a ride puts tires
+    there instead, `ride.py`). Degrees of freedom
     by name in `dof` (the free joint's are x, y, z, roll, pitch, yaw: linear
     velocity in the world frame, angular in the rear frame's)."""
 
-    def __init__(self, bike: Bike, *, contact: core.RigidRolling, timestep: float = 1e-3,
+    def __init__(self, bike: Bike, *, contact: core.RigidRolling | None = None, timestep: float = 1e-3,
                  integrator: str = "implicitfast"):
         import mujoco
 
@@ -136,10 +137,11 @@ class Multibody:
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.dof = dict(zip(("x", "y", "z", "roll", "pitch", "yaw"), range(6)))
+        self.qpos = {}
         for j in range(1, m.njnt):
             self.dof[m.joint(j).name] = int(m.jnt_dofadr[j])
-        config = wheels_config(bike, m, contact)
-        self.wheels = _core.Wheels(config.to_json())
+            self.qpos[m.joint(j).name] = int(m.jnt_qposadr[j])
+        self.wheels = _core.Wheels(wheels_config(bike, m, contact).to_json()) if contact is not None else None
 
     def apply_road(self) -> tuple[float, float]:
         """The road's forces on the wheels into `xfrc_applied`, from the

@@ -612,6 +612,13 @@ impl MagicFormula {
         (re, omega)
     }
 
+    /// The effective rolling radius of a wheel spinning at `omega` under load
+    /// `fz` at gauge `pressure`, m (as `spin`, the spin given).
+    pub fn effective_radius(&self, fz: f64, pressure: f64, omega: f64) -> f64 {
+        let p = &self.p;
+        self.rolling_at(fz.max(0.0), (pressure - p.nompres) / p.nompres, 0.0, 0.0, Some(omega)).0
+    }
+
     /// The slip stiffnesses at zero slip of the operating point `u` (its
     /// slips are not used; its camber is, for Kya): dFx/dkappa (Kxk),
     /// dFy/dalpha (Kya, negative in ISO-W) and dFy/dgamma at zero camber

@@ -135,6 +135,15 @@ impl Mechanics {
         self.rates
     }
 
+    /// The tire's Magic Formula: the model itself, or the brush's stiffness
+    /// reference (None for a brush without one).
+    pub fn mf(&self) -> Option<&MagicFormula> {
+        match &self.model {
+            Model::Mf { mf, .. } => Some(mf),
+            Model::Brush { stiffness, .. } => stiffness.as_deref(),
+        }
+    }
+
     /// The Magic Formula's full output at the last substep (None for the brush).
     pub fn last_mf(&self) -> Option<&MfOutput> {
         match &self.model {

@@ -33,7 +33,7 @@ pub struct WheelsConfig {
 }
 
 impl WheelConfig {
-    fn wheel(&self, key: &str) -> Result<Wheel, ConfigError> {
+    pub fn wheel(&self, key: &str) -> Result<Wheel, ConfigError> {
         let r = self.unloaded_radius;
         if !(r.is_finite() && r > 0.0) {
             return Err(ConfigError::new(&format!("{key}.unloaded_radius"), "must be finite and positive"));

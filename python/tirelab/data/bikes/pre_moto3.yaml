@@ -87,10 +87,11 @@ suspension:
   front:
     source: >-
       upside-down telescopic fork (the paper): two 8 N/mm springs, 110 mm
-      travel, damping and preload: assumptions; reference stroke 35 mm
-      (static sag, assumption)
+      travel and damping: assumptions; reference stroke 35 mm (static sag,
+      assumption), the preload set so that the bike with its rider sits there
+      (the fork carries about 730 N along its axis)
     rate: 16 N/mm
-    preload: 600 N
+    preload: 170 N
     damping: 1500 N*s/m
     travel: 110 mm
     reference_stroke: 35 mm
@@ -98,9 +99,11 @@ suspension:
     source: >-
       progressive linkage (the paper), taken here at a constant ratio 2.2
       (wheel over shock travel): assumption; shock spring 60 N/mm, 120 mm of
-      wheel travel, damping and preload: assumptions; reference stroke 30 mm
+      wheel travel and damping: assumptions; reference stroke 30 mm (static
+      sag), the preload set so that the bike with its rider sits there (about
+      720 N at the wheel)
     rate: 60 N/mm
-    preload: 1500 N
+    preload: 750 N
     damping: 7000 N*s/m
     linkage_ratio: 2.2
     travel: 120 mm

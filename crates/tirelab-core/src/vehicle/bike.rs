@@ -1,0 +1,437 @@
+//! The bike's forces, one call per step: the rider's commands, the tires on
+//! the road (contact, load from the tire's radial stiffness and damping,
+//! slips, the coupled tire component), the chain drive, the brakes, the
+//! aerodynamic drag and lift; written into MuJoCo's `xfrc_applied` (forces
+//! at points) and `qfrc_applied` (the steering, brake torques).
+//!
+//! Sign conventions: docs/conventions.md (ISO-W contact frames, world z up).
+
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use super::contact::{contact, Contact, Road, Vec3};
+use super::multibody::{apply_force, BodyStates};
+use super::rider::{Commands, Path, Rider, RiderGains, Sensed};
+use super::wheels::{Wheel, WheelConfig};
+use crate::mechanics::mf::MfInput;
+use crate::tire::{TireComponent, TireOutput, WheelState};
+use crate::{ConfigError, StepError};
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DriveConfig {
+    /// The gearbox sprocket's centre in the rear frame body's frame, m.
+    pub gearbox_sprocket_centre: Vec3,
+    pub gearbox_sprocket_radius: f64,
+    pub rear_sprocket_radius: f64,
+    /// The largest drive torque at the rear wheel, N m.
+    pub max_wheel_torque: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BrakesConfig {
+    pub front_share: f64,
+    /// The largest brake torque at the front wheel, N m (the rear's in proportion).
+    pub max_wheel_torque: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AeroConfig {
+    /// CdA and ClA (lift positive up), m^2; air density, kg/m^3.
+    pub drag_area: f64,
+    pub lift_area: f64,
+    pub air_density: f64,
+    /// In the rear frame body's frame, m.
+    pub centre_of_pressure: Vec3,
+}
+
+/// Where the bike's parts are in the MuJoCo model, and what the ride needs.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BikeConfig {
+    pub front: WheelConfig,
+    pub rear: WheelConfig,
+    pub rear_frame_body: usize,
+    pub steer_dof: usize,
+    pub steer_qpos: usize,
+    /// qpos addresses of the fork slide and the swingarm hinge.
+    pub fork_qpos: usize,
+    pub swingarm_qpos: usize,
+    pub drive: DriveConfig,
+    pub brakes: BrakesConfig,
+    pub aero: AeroConfig,
+    pub path: Path,
+    pub gains: RiderGains,
+    /// Air and track temperatures, K.
+    pub t_air: f64,
+    pub t_track: f64,
+    pub gravity: f64,
+    /// A roll beyond this is a crash, rad; so is a path error beyond max_path_error, m.
+    pub crash_roll: f64,
+    pub max_path_error: f64,
+    /// Interval of the recorded channels, s.
+    pub record_interval: f64,
+}
+
+named_record! {
+    /// The vehicle's channels, each record (SI; roll positive leaning right,
+    /// steer positive to the left, torques positive about the joint axes).
+    pub struct VehicleRecord {
+        t: "t",
+        x: "x",
+        y: "y",
+        heading: "heading",
+        speed: "speed",
+        target_speed: "target_speed",
+        roll: "roll",
+        target_roll: "target_roll",
+        roll_rate: "roll_rate",
+        yaw_rate: "yaw_rate",
+        steer: "steer",
+        steer_rate: "steer_rate",
+        steer_torque: "steer_torque",
+        drive_torque: "drive_torque",
+        brake_torque_front: "brake_torque_front",
+        brake_torque_rear: "brake_torque_rear",
+        fork_travel: "fork_travel",
+        swingarm_angle: "swingarm_angle",
+        lateral_error: "lateral_error",
+        station: "station",
+        vx_world: "vx_world",
+        vy_world: "vy_world",
+        vz_world: "vz_world",
+    }
+}
+
+const N_WHEEL: usize = WheelState::NAMES.len();
+const N_TIRE: usize = TireOutput::NAMES.len();
+
+/// Why a ride ended early.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crash {
+    pub t: f64,
+    pub reason: String,
+}
+
+/// A wheel with its tire.
+struct TiredWheel {
+    wheel: Wheel,
+    tire: TireComponent,
+    state: WheelState,
+    /// The last step's forces, for the next step's load (Fx, Fy).
+    forces: (f64, f64),
+    /// The brake torque of this step, N m.
+    brake: f64,
+}
+
+/// The slips beyond which a tire counts as saturated when the bike falls.
+const SATURATED_SLIP_ANGLE: f64 = 0.2;
+const SATURATED_SLIP_RATIO: f64 = 0.3;
+
+pub struct BikeModel {
+    cfg: BikeConfig,
+    front: TiredWheel,
+    rear: TiredWheel,
+    rider: Rider,
+    road: Road,
+    time: f64,
+    next_record: f64,
+    commands: Commands,
+    drive_torque: f64,
+    crash: Option<Crash>,
+    /// Recorded rows: vehicle, then front and rear wheel state and tire output.
+    pub vehicle: Vec<f64>,
+    pub tires: [Vec<f64>; 2],
+}
+
+impl BikeModel {
+    pub const TIRE_CHANNELS: usize = N_WHEEL + N_TIRE;
+
+    pub fn new(cfg: BikeConfig, front: TireComponent, rear: TireComponent) -> Result<Self, ConfigError> {
+        let positive = [
+            ("drive.gearbox_sprocket_radius", cfg.drive.gearbox_sprocket_radius),
+            ("drive.rear_sprocket_radius", cfg.drive.rear_sprocket_radius),
+            ("drive.max_wheel_torque", cfg.drive.max_wheel_torque),
+            ("brakes.max_wheel_torque", cfg.brakes.max_wheel_torque),
+            ("t_air", cfg.t_air),
+            ("t_track", cfg.t_track),
+            ("gravity", cfg.gravity),
+            ("crash_roll", cfg.crash_roll),
+            ("max_path_error", cfg.max_path_error),
+            ("record_interval", cfg.record_interval),
+            ("aero.air_density", cfg.aero.air_density),
+        ];
+        for (key, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ConfigError::new(&format!("bike.{key}"), "must be finite and positive"));
+            }
+        }
+        if !(0.0..=1.0).contains(&cfg.brakes.front_share) {
+            return Err(ConfigError::new("bike.brakes.front_share", "must be between 0 and 1"));
+        }
+        for (key, tire) in [("front", &front), ("rear", &rear)] {
+            if tire.mechanics().mf().is_none() {
+                return Err(ConfigError::new(&format!("bike.{key}"), "the tire needs a Magic Formula (its load and rolling radius)"));
+            }
+        }
+        let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.gravity, cfg.drive.max_wheel_torque)?;
+        let wheel = |c: &WheelConfig, key: &str, tire: TireComponent| -> Result<TiredWheel, ConfigError> {
+            let state = WheelState { fz: 0.0, vx: 0.0, slip_ratio: 0.0, slip_angle: 0.0, camber: 0.0, t_air: cfg.t_air, t_track: cfg.t_track };
+            Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0 })
+        };
+        let front = wheel(&cfg.front, "bike.front", front)?;
+        let rear = wheel(&cfg.rear, "bike.rear", rear)?;
+        let time = front.tire.time();
+        Ok(Self {
+            front,
+            rear,
+            rider,
+            road: Road::default(),
+            time,
+            next_record: time,
+            commands: Commands::default(),
+            drive_torque: 0.0,
+            crash: None,
+            vehicle: Vec::new(),
+            tires: [Vec::new(), Vec::new()],
+            cfg,
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn crash(&self) -> Option<&Crash> {
+        self.crash.as_ref()
+    }
+
+    pub fn tire(&self, rear: bool) -> &TireComponent {
+        if rear { &self.rear.tire } else { &self.front.tire }
+    }
+
+    pub fn path_length(&self) -> f64 {
+        self.rider.path().length()
+    }
+
+    pub fn station(&self) -> f64 {
+        self.commands.station
+    }
+
+    /// The rider's preview has reached the path's end.
+    pub fn finished(&self) -> bool {
+        self.commands.finished
+    }
+
+    fn sensed(&self, s: &BodyStates) -> Sensed {
+        let b = self.cfg.rear_frame_body;
+        let m = &s.xmat[9 * b..9 * b + 9];
+        let (forward, left) = ([m[0], m[3], m[6]], [m[1], m[4], m[7]]);
+        let heading = forward[1].atan2(forward[0]);
+        let roll = left[2].clamp(-1.0, 1.0).asin();
+        let rear = self.rear.wheel.link.body;
+        let p = [s.xpos[3 * rear], s.xpos[3 * rear + 1], s.xpos[3 * rear + 2]];
+        let v = s.point_velocity(rear, p);
+        let w = s.angular_velocity(b);
+        Sensed {
+            x: p[0],
+            y: p[1],
+            heading,
+            speed: v[0] * heading.cos() + v[1] * heading.sin(),
+            roll,
+            roll_rate: w[0] * forward[0] + w[1] * forward[1] + w[2] * forward[2],
+            steer_rate: s.qvel[self.cfg.steer_dof],
+        }
+    }
+
+    /// The bike's forces over the next step `dt`: rider, tires (stepped by
+    /// `dt`), drive, brakes and aero, into `qfrc_applied` and
+    /// `xfrc_applied` (the rows and entries it owns are overwritten).
+    pub fn step(&mut self, s: &BodyStates, qpos: &[f64], qfrc_applied: &mut [f64], xfrc_applied: &mut [f64], dt: f64) -> Result<Option<&Crash>, StepError> {
+        if self.crash.is_some() {
+            return Ok(self.crash.as_ref());
+        }
+        let sensed = self.sensed(s);
+        self.commands = self.rider.command(&sensed, dt);
+        let frame = self.cfg.rear_frame_body;
+        for body in [frame, self.front.wheel.link.body, self.rear.wheel.link.body] {
+            xfrc_applied[6 * body..6 * body + 6].fill(0.0);
+        }
+        // The rider's wheel torque: the drive at the rear, or both brakes.
+        let u = self.commands.wheel_torque;
+        self.drive_torque = u.clamp(0.0, self.cfg.drive.max_wheel_torque);
+        let brake = (-u).max(0.0);
+        let share = self.cfg.brakes.front_share;
+        let front_max = self.cfg.brakes.max_wheel_torque;
+        let rear_max = if share > 0.0 { front_max * (1.0 - share) / share } else { front_max };
+        self.front.brake = (brake * share).min(front_max);
+        self.rear.brake = (brake * (1.0 - share)).min(rear_max);
+        let mut contacts = [None, None];
+        for (i, w) in [&mut self.front, &mut self.rear].into_iter().enumerate() {
+            let c = step_tire(w, s, &self.road, xfrc_applied, dt)?;
+            contacts[i] = c;
+            let spin = s.qvel[w.wheel.link.spin_dof];
+            qfrc_applied[w.wheel.link.spin_dof] = -w.brake * (spin / 1.0).clamp(-1.0, 1.0);
+        }
+        self.apply_drive(s, xfrc_applied);
+        self.apply_aero(s, xfrc_applied);
+        qfrc_applied[self.cfg.steer_dof] = self.commands.steer_torque;
+        self.time += dt;
+        if self.time >= self.next_record - 1e-9 * dt {
+            self.record(s, qpos, &sensed);
+            self.next_record += self.cfg.record_interval;
+        }
+        self.check_crash(&sensed, &contacts);
+        Ok(self.crash.as_ref())
+    }
+
+    /// The chain's pull along its upper run, from the rear sprocket's top
+    /// to the gearbox sprocket's: on the rear wheel at the one, on the
+    /// frame at the other.
+    fn apply_drive(&self, s: &BodyStates, xfrc: &mut [f64]) {
+        if self.drive_torque == 0.0 {
+            return;
+        }
+        let d = &self.cfg.drive;
+        let rear = self.rear.wheel.link.body;
+        let frame = self.cfg.rear_frame_body;
+        let axle = [s.xpos[3 * rear], s.xpos[3 * rear + 1], s.xpos[3 * rear + 2]];
+        let m = &s.xmat[9 * frame..9 * frame + 9];
+        let g = d.gearbox_sprocket_centre;
+        let fp = [s.xpos[3 * frame], s.xpos[3 * frame + 1], s.xpos[3 * frame + 2]];
+        let gear: Vec3 = std::array::from_fn(|i| fp[i] + m[3 * i] * g[0] + m[3 * i + 1] * g[1] + m[3 * i + 2] * g[2]);
+        let left = [m[1], m[4], m[7]];
+        let dv: Vec3 = std::array::from_fn(|i| gear[i] - axle[i]);
+        let dist = norm(dv);
+        let u: Vec3 = std::array::from_fn(|i| dv[i] / dist);
+        let up = cross(u, left);
+        let sin_b = ((d.rear_sprocket_radius - d.gearbox_sprocket_radius) / dist).clamp(-1.0, 1.0);
+        let cos_b = (1.0 - sin_b * sin_b).sqrt();
+        let n: Vec3 = std::array::from_fn(|i| cos_b * up[i] + sin_b * u[i]);
+        let t1: Vec3 = std::array::from_fn(|i| axle[i] + d.rear_sprocket_radius * n[i]);
+        let t2: Vec3 = std::array::from_fn(|i| gear[i] + d.gearbox_sprocket_radius * n[i]);
+        let run: Vec3 = std::array::from_fn(|i| t2[i] - t1[i]);
+        let len = norm(run);
+        let tension = self.drive_torque / d.rear_sprocket_radius;
+        let f: Vec3 = std::array::from_fn(|i| tension * run[i] / len);
+        apply_force(xfrc, s, rear, f, t1);
+        apply_force(xfrc, s, frame, [-f[0], -f[1], -f[2]], t2);
+    }
+
+    fn apply_aero(&self, s: &BodyStates, xfrc: &mut [f64]) {
+        let a = &self.cfg.aero;
+        let frame = self.cfg.rear_frame_body;
+        let m = &s.xmat[9 * frame..9 * frame + 9];
+        let c = a.centre_of_pressure;
+        let fp = [s.xpos[3 * frame], s.xpos[3 * frame + 1], s.xpos[3 * frame + 2]];
+        let p: Vec3 = std::array::from_fn(|i| fp[i] + m[3 * i] * c[0] + m[3 * i + 1] * c[1] + m[3 * i + 2] * c[2]);
+        let v = s.point_velocity(frame, p);
+        let speed = norm(v);
+        let q = 0.5 * a.air_density * speed;
+        let f = [-q * a.drag_area * v[0], -q * a.drag_area * v[1], -q * a.drag_area * v[2] + q * speed * a.lift_area];
+        apply_force(xfrc, s, frame, f, p);
+    }
+
+    fn record(&mut self, s: &BodyStates, qpos: &[f64], sensed: &Sensed) {
+        let frame = self.cfg.rear_frame_body;
+        let w = s.angular_velocity(frame);
+        let v = s.point_velocity(self.rear.wheel.link.body, [s.xpos[3 * self.rear.wheel.link.body], s.xpos[3 * self.rear.wheel.link.body + 1], s.xpos[3 * self.rear.wheel.link.body + 2]]);
+        let c = &self.commands;
+        let r = VehicleRecord {
+            t: self.time,
+            x: sensed.x,
+            y: sensed.y,
+            heading: sensed.heading,
+            speed: sensed.speed,
+            target_speed: c.target_speed,
+            roll: sensed.roll,
+            target_roll: c.target_roll,
+            roll_rate: sensed.roll_rate,
+            yaw_rate: w[2],
+            steer: qpos[self.cfg.steer_qpos],
+            steer_rate: sensed.steer_rate,
+            steer_torque: c.steer_torque,
+            drive_torque: self.drive_torque,
+            brake_torque_front: self.front.brake,
+            brake_torque_rear: self.rear.brake,
+            fork_travel: qpos[self.cfg.fork_qpos],
+            swingarm_angle: qpos[self.cfg.swingarm_qpos],
+            lateral_error: c.lateral_error,
+            station: c.station,
+            vx_world: v[0],
+            vy_world: v[1],
+            vz_world: v[2],
+        };
+        self.vehicle.extend_from_slice(&r.as_array());
+        for (rec, w) in self.tires.iter_mut().zip([&self.front, &self.rear]) {
+            rec.extend_from_slice(&w.state.as_array());
+            rec.extend_from_slice(&w.tire.output().as_array());
+        }
+    }
+
+    fn check_crash(&mut self, sensed: &Sensed, contacts: &[Option<Contact>; 2]) {
+        let saturated = |w: &TiredWheel| w.state.fz > 0.0 && (w.state.slip_angle.abs() > SATURATED_SLIP_ANGLE || w.state.slip_ratio.abs() > SATURATED_SLIP_RATIO);
+        let reason = if sensed.roll.abs() > self.cfg.crash_roll || contacts.iter().any(|c| c.is_none()) {
+            let cause = match (saturated(&self.front), saturated(&self.rear)) {
+                (true, true) => "both tires saturated",
+                (true, false) => "front tire saturated",
+                (false, true) => "rear tire saturated",
+                (false, false) => "lost balance (capsize)",
+            };
+            Some(format!("fell over at {:.0} deg of roll: {cause}", sensed.roll.to_degrees()))
+        } else if self.commands.lateral_error.abs() > self.cfg.max_path_error {
+            Some(format!("left the path by {:.1} m", self.commands.lateral_error.abs()))
+        } else if !sensed.speed.is_finite() {
+            Some("the state is no longer finite".to_string())
+        } else {
+            None
+        };
+        if let Some(reason) = reason {
+            self.crash = Some(Crash { t: self.time, reason });
+        }
+    }
+}
+
+/// One wheel's tire over the step: the contact, the load from the tire's
+/// radial stiffness and damping (its Magic Formula) at the wheel's spin,
+/// the slips at its effective rolling radius, the tire component stepped,
+/// its forces and moments applied at the contact point.
+fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, xfrc: &mut [f64], dt: f64) -> Result<Option<Contact>, StepError> {
+    let pose = s.wheel(w.wheel.link);
+    let c = contact(&w.wheel.geometry, &pose, road);
+    let p_gauge = w.tire.output().state.p_gauge;
+    let Some(mf) = w.tire.mechanics().mf() else {
+        return Err(StepError { t: w.tire.time(), message: "the tire has no Magic Formula".into() });
+    };
+    let (fz, state) = match &c {
+        Some(c) => {
+            let u = MfInput { fz: 0.0, kappa: 0.0, alpha: 0.0, gamma: c.camber, vx: c.vx, pressure: p_gauge, omega: Some(c.spin) };
+            let fz = mf.normal_load(&u, c.deflection, c.rate, w.forces.0, w.forces.1);
+            let re = mf.effective_radius(fz, p_gauge, c.spin);
+            (fz, WheelState { fz, vx: c.vx, slip_ratio: c.slip_ratio(re), slip_angle: c.slip_angle(), camber: c.camber, ..w.state })
+        }
+        None => (0.0, WheelState { fz: 0.0, ..w.state }),
+    };
+    w.state = state;
+    let o = w.tire.step(&w.state, dt)?.mechanics;
+    w.forces = (o.fx, o.fy);
+    if let (Some(c), true) = (&c, fz > 0.0) {
+        let f: Vec3 = std::array::from_fn(|i| o.fx * c.x[i] + o.fy * c.y[i] + fz * c.z[i]);
+        apply_force(xfrc, s, w.wheel.link.body, f, c.point);
+        let body = w.wheel.link.body;
+        for i in 0..3 {
+            xfrc[6 * body + 3 + i] += o.mx * c.x[i] + o.my * c.y[i] + o.mz * c.z[i];
+        }
+    }
+    Ok(c)
+}
+
+fn norm(a: Vec3) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}

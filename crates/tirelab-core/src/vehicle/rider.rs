@@ -1,0 +1,182 @@
+//! The virtual rider: follows a path at a target speed.
+//!
+//! Path following by pure pursuit (Coulter 1992): the rider looks ahead by
+//! `preview` seconds (at least `min_preview_distance`) to the path point at
+//! that distance along the path from the nearest point, and asks for the
+//! curvature of the circle through the rear contact tangent to the heading
+//! that reaches it, `k = 2 y_L / L^2` (`y_L` the point's offset to the left,
+//! `L` its distance). The lean that turns on that curvature in steady state,
+//! `phi = -atan(v^2 k / g)` (positive roll leans right, a left turn leans
+//! left), is the target of the roll loop, which steers by torque, the way
+//! riders countersteer (a torque to the left, turning the front wheel left,
+//! runs it out from under the bike and leans it right):
+//! `tau = -k_roll (phi - phi_ref) - k_roll_rate p - k_steer_rate delta'`,
+//! the gains data (`RiderGains`). The speed loop is a PI on the speed error giving a wheel
+//! torque: positive drives the rear wheel (to the drive's limit), negative
+//! brakes both (the brakes' share and limit).
+
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use crate::ConfigError;
+
+/// A path sampled at equal arc lengths `ds` from its start, with the target
+/// speed at each point (m, m/s).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Path {
+    pub ds: f64,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub speed: Vec<f64>,
+}
+
+/// The rider's gains (SI).
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RiderGains {
+    /// Preview time, s, and the shortest preview distance, m.
+    pub preview: f64,
+    pub min_preview_distance: f64,
+    /// Steering torque per roll error, N m/rad; per roll rate, N m s/rad;
+    /// per steer rate (the arms' damping), N m s/rad.
+    pub roll: f64,
+    pub roll_rate: f64,
+    pub steer_rate: f64,
+    /// Wheel torque per speed error, N m s/m, and per its integral, N m/m.
+    pub speed: f64,
+    pub speed_integral: f64,
+    /// The largest lean the rider asks for, rad.
+    pub max_lean: f64,
+}
+
+/// What the rider sees of the bike.
+#[derive(Debug, Clone, Copy)]
+pub struct Sensed {
+    /// Rear contact reference point, m, and heading, rad.
+    pub x: f64,
+    pub y: f64,
+    pub heading: f64,
+    /// Forward speed, m/s; roll, rad; roll rate, rad/s; steer rate, rad/s.
+    pub speed: f64,
+    pub roll: f64,
+    pub roll_rate: f64,
+    pub steer_rate: f64,
+}
+
+/// What the rider does.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Commands {
+    /// Steering torque, N m (positive turns the handlebars left).
+    pub steer_torque: f64,
+    /// Wheel torque asked for, N m (positive drive, negative brake).
+    pub wheel_torque: f64,
+    /// The lean the rider aims at, rad, and the path's arc length at the nearest point, m.
+    pub target_roll: f64,
+    pub station: f64,
+    /// Distance to the left of the path, m.
+    pub lateral_error: f64,
+    pub target_speed: f64,
+    /// The preview reaches the path's end: the maneuver is over.
+    pub finished: bool,
+}
+
+pub struct Rider {
+    path: Path,
+    gains: RiderGains,
+    gravity: f64,
+    nearest: usize,
+    speed_error_integral: f64,
+    /// The integral's bound, so that it cannot wind up beyond the torques' reach, m.
+    integral_limit: f64,
+}
+
+impl Path {
+    fn validate(&self) -> Result<(), ConfigError> {
+        let n = self.x.len();
+        if n < 2 || self.y.len() != n || self.speed.len() != n {
+            return Err(ConfigError::new("rider.path", "needs x, y and speed of the same length, 2 points or more"));
+        }
+        if !(self.ds.is_finite() && self.ds > 0.0) {
+            return Err(ConfigError::new("rider.path.ds", "must be finite and positive"));
+        }
+        if self.x.iter().chain(&self.y).chain(&self.speed).any(|v| !v.is_finite()) {
+            return Err(ConfigError::new("rider.path", "has a non-finite value"));
+        }
+        Ok(())
+    }
+
+    fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// The point at arc length `s` (linear between samples, held at the ends).
+    fn at(&self, s: f64) -> (f64, f64, f64) {
+        let u = (s / self.ds).clamp(0.0, (self.len() - 1) as f64);
+        let i = (u.floor() as usize).min(self.len() - 2);
+        let f = u - i as f64;
+        let lerp = |a: &[f64]| a[i] + f * (a[i + 1] - a[i]);
+        (lerp(&self.x), lerp(&self.y), lerp(&self.speed))
+    }
+
+    /// The arc length at the end, m.
+    pub fn length(&self) -> f64 {
+        self.ds * (self.len() - 1) as f64
+    }
+}
+
+impl Rider {
+    pub fn new(path: Path, gains: RiderGains, gravity: f64, max_wheel_torque: f64) -> Result<Self, ConfigError> {
+        path.validate()?;
+        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.max_lean];
+        if g.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(ConfigError::new("rider.gains", "must be finite and not negative"));
+        }
+        let integral_limit = if gains.speed_integral > 0.0 { max_wheel_torque / gains.speed_integral } else { 0.0 };
+        Ok(Self { path, gains, gravity, nearest: 0, speed_error_integral: 0.0, integral_limit })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The nearest path sample, searched from the last one forwards and
+    /// backwards while the distance falls (the rider moves little per step).
+    fn nearest(&mut self, x: f64, y: f64) -> usize {
+        let p = &self.path;
+        let d2 = |i: usize| (p.x[i] - x).powi(2) + (p.y[i] - y).powi(2);
+        let mut i = self.nearest;
+        while i + 1 < p.len() && d2(i + 1) <= d2(i) {
+            i += 1;
+        }
+        while i > 0 && d2(i - 1) < d2(i) {
+            i -= 1;
+        }
+        self.nearest = i;
+        i
+    }
+
+    /// The rider's commands at the sensed state, over a step `dt`.
+    pub fn command(&mut self, s: &Sensed, dt: f64) -> Commands {
+        let g = self.gains;
+        let i = self.nearest(s.x, s.y);
+        let station = i as f64 * self.path.ds;
+        let (hx, hy) = (s.heading.cos(), s.heading.sin());
+        let (px, py) = (self.path.x[i], self.path.y[i]);
+        let lateral_error = -hy * (s.x - px) + hx * (s.y - py);
+        let reach = (g.preview * s.speed.abs()).max(g.min_preview_distance);
+        let (ax, ay, _) = self.path.at(station + reach);
+        let (dx, dy) = (ax - s.x, ay - s.y);
+        let ahead_left = -hy * dx + hx * dy;
+        let l2 = (dx * dx + dy * dy).max(1e-6);
+        let curvature = 2.0 * ahead_left / l2;
+        let target_roll = (-(s.speed * s.speed * curvature / self.gravity).atan()).clamp(-g.max_lean, g.max_lean);
+        let steer_torque = -g.roll * (s.roll - target_roll) - g.roll_rate * s.roll_rate - g.steer_rate * s.steer_rate;
+        let target_speed = self.path.at(station).2;
+        let error = target_speed - s.speed;
+        self.speed_error_integral = (self.speed_error_integral + error * dt).clamp(-self.integral_limit, self.integral_limit);
+        let wheel_torque = g.speed * error + g.speed_integral * self.speed_error_integral;
+        let finished = station + reach >= self.path.length();
+        Commands { steer_torque, wheel_torque, target_roll, station, lateral_error, target_speed, finished }
+    }
+}

@@ -1,0 +1,190 @@
+"""Maneuvers for the ridden motorcycle: a path on the road and a target
+speed along it, for the virtual rider to follow (`tirelab.ride`).
+
+A path is sampled every `DS` metres of arc length. Slaloms and lane
+changes are built from curvature (arcs and straights, or a smooth offset),
+and their target speed from a lateral acceleration limit and the rider's
+acceleration and braking limits (forward and backward passes over the
+path), the way a rider sets up a line; a steady turn and a straight hold the
+speed asked for.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..errors import ParameterError
+from ..units import Quantity, si
+
+#: Arc length between path samples, m.
+DS = 0.05
+G = 9.81
+
+
+@dataclass(frozen=True)
+class Maneuver:
+    """A path (x, y, m, every `ds` of arc length) and the target speed at each point (m/s)."""
+
+    name: str
+    x: np.ndarray
+    y: np.ndarray
+    speed: np.ndarray
+    ds: float = DS
+    #: Cones (n x 2, m) to draw, if any.
+    cones: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    description: str = ""
+
+    @property
+    def length(self) -> float:
+        return self.ds * (len(self.x) - 1)
+
+    @property
+    def heading(self) -> float:
+        """At the start, rad."""
+        return math.atan2(self.y[1] - self.y[0], self.x[1] - self.x[0])
+
+    def curvature(self) -> np.ndarray:
+        """Along the path, 1/m (positive turning left)."""
+        dx, dy = np.gradient(self.x, self.ds), np.gradient(self.y, self.ds)
+        ddx, ddy = np.gradient(dx, self.ds), np.gradient(dy, self.ds)
+        return (dx * ddy - dy * ddx) / np.maximum((dx * dx + dy * dy) ** 1.5, 1e-12)
+
+
+def _from_curvature(kappa: np.ndarray, ds: float = DS, heading: float = 0.0, start=(0.0, 0.0)):
+    """The path whose curvature is `kappa` at each sample (midpoint rule on the heading)."""
+    psi = heading + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * ds)])
+    mid = 0.5 * (psi[1:] + psi[:-1])
+    x = start[0] + np.concatenate([[0.0], np.cumsum(np.cos(mid) * ds)])
+    y = start[1] + np.concatenate([[0.0], np.cumsum(np.sin(mid) * ds)])
+    return x, y
+
+
+def speed_profile(kappa: np.ndarray, top_speed: float, lateral: float, acceleration: float, braking: float,
+                  ds: float = DS, start: float | None = None) -> np.ndarray:
+    """The fastest speed along a path within a lateral acceleration
+    `lateral` (v^2 |kappa| <= lateral), the top speed, and the limits of
+    acceleration and braking between samples (m/s^2); from `start` if given."""
+    v = np.minimum(top_speed, np.sqrt(lateral / np.maximum(np.abs(kappa), 1e-9)))
+    if start is not None:
+        v[0] = min(v[0], start)
+    for i in range(1, len(v)):
+        v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2 * acceleration * ds))
+    for i in range(len(v) - 2, -1, -1):
+        v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2 * braking * ds))
+    return v
+
+
+#: The paper's two lines through the slalom differ in the radius with which
+#: the rider approaches the cones (path A tighter, B wider): here the radius
+#: of the arc around each cone and the clearance at its apex, m.
+LINES = {"tight": (7.0, 0.5), "wide": (12.0, 1.5)}
+
+
+def slalom(*, line: str = "tight", speed: Quantity = "14 m/s", cone_spacing: Quantity = "18 m", cones: int = 10,
+           lateral_acceleration: Quantity = "8 m/s^2", acceleration: Quantity = "4 m/s^2",
+           braking: Quantity = "6 m/s^2", lead_in: Quantity = "30 m", apex_radius: Quantity | None = None,
+           clearance: Quantity | None = None) -> Maneuver:
+    """Cones on a straight line, passed left and right in turn. The `line`
+    ("tight" or "wide", LINES) sets the radius of the arc around each cone
+    and the clearance at its apex (`apex_radius`, `clearance` set them
+    directly); straights join the arcs. The target speed: `speed` at most,
+    and what the lateral acceleration, acceleration and braking limits allow."""
+    if line not in LINES:
+        raise ParameterError(f"slalom: line = {line!r}: one of {', '.join(LINES)}")
+    r_default, c_default = LINES[line]
+    r = si(apex_radius, "m", "apex_radius", positive=True) if apex_radius is not None else r_default
+    c = si(clearance, "m", "clearance", positive=True) if clearance is not None else c_default
+    s = si(cone_spacing, "m", "cone_spacing", positive=True)
+    if not isinstance(cones, int) or cones < 2:
+        raise ParameterError(f"slalom: cones = {cones!r}: a slalom needs 2 cones or more")
+    v_top = si(speed, "m/s", "speed", positive=True)
+    a_y, a_x, b_x = (si(v, "m/s^2", n, positive=True) for v, n in (
+        (lateral_acceleration, "lateral_acceleration"), (acceleration, "acceleration"), (braking, "braking")))
+    lead = si(lead_in, "m", "lead_in", positive=True)
+
+    # Half the turn between apexes: an arc of theta, a straight of L, an
+    # arc of theta; it must cover the spacing and twice the clearance.
+    def straight(theta):
+        return (s - 2 * r * math.sin(theta)) / math.cos(theta)
+
+    def miss(theta):
+        return 2 * r * (1 - math.cos(theta)) + straight(theta) * math.sin(theta) - 2 * c
+
+    top = min(math.asin(min(1.0, s / (2 * r))), 0.5 * math.pi - 1e-6)
+    if miss(top) < 0 or straight(top) < -1e-9:
+        raise ParameterError(f"slalom: an arc of {r:g} m around each cone cannot pass cones {s:g} m apart "
+                             f"{c:g} m off: use a smaller apex_radius or clearance, or a longer cone_spacing")
+    theta = brentq(miss, 1e-9, top)
+    n_arc, n_straight = max(1, round(r * theta / DS)), max(0, round(straight(theta) / DS))
+    k = 1.0 / r
+    pieces = [np.zeros(round(lead / DS))]
+    for i in range(cones):
+        sign = -1.0 if i % 2 == 0 else 1.0  # first cone passed on its left, turning right around it
+        arc = np.full(n_arc if i in (0, cones - 1) else 2 * n_arc, sign * k)
+        if i == 0:
+            pieces.append(arc)
+        else:
+            pieces += [np.zeros(n_straight), arc]
+    pieces.append(np.zeros(round(lead / DS)))
+    kappa = np.concatenate(pieces)
+    x, y = _from_curvature(kappa, heading=0.0, start=(0.0, c))
+    apexes = [round(lead / DS) + (n_straight + 2 * n_arc) * i for i in range(cones)]
+    cone_xy = np.column_stack([x[apexes], np.zeros(cones)])
+    v = speed_profile(kappa, v_top, a_y, a_x, b_x)
+    return Maneuver(f"slalom ({line})", x, y, v, cones=cone_xy,
+                    description=f"{cones} cones {s:g} m apart, arcs of {r:g} m, {c:g} m clearance, at most {v_top:g} m/s")
+
+
+def steady_turn(*, radius: Quantity = "30 m", speed: Quantity = "12 m/s", duration: Quantity = "20 s",
+                direction: str = "left", lead_in: Quantity = "30 m") -> Maneuver:
+    """A straight lead-in, then a circle of `radius` at constant `speed` for `duration`."""
+    r = si(radius, "m", "radius", positive=True)
+    v = si(speed, "m/s", "speed", positive=True)
+    t = si(duration, "s", "duration", positive=True)
+    if direction not in ("left", "right"):
+        raise ParameterError(f"steady_turn: direction = {direction!r}: 'left' or 'right'")
+    if v * v / r > 1.5 * G:
+        raise ParameterError(f"steady_turn: {v:g} m/s on a {r:g} m radius needs {v * v / r / G:.2f} g of lateral "
+                             "acceleration, above 1.5 g")
+    lead = si(lead_in, "m", "lead_in", positive=True)
+    sign = 1.0 if direction == "left" else -1.0
+    kappa = np.concatenate([np.zeros(round(lead / DS)), np.full(round((v * t + 20.0) / DS), sign / r)])
+    x, y = _from_curvature(kappa)
+    return Maneuver(f"steady turn ({direction})", x, y, np.full(len(x), v),
+                    description=f"radius {r:g} m at {v:g} m/s")
+
+
+def straight(*, length: Quantity = "200 m", speed: Quantity = "15 m/s", final_speed: Quantity | None = None,
+             acceleration: Quantity = "4 m/s^2", braking: Quantity = "7 m/s^2") -> Maneuver:
+    """A straight from `speed` to `final_speed` (accelerating or braking at
+    the limits), then holding it."""
+    n = round(si(length, "m", "length", positive=True) / DS)
+    v0 = si(speed, "m/s", "speed", positive=True)
+    v1 = v0 if final_speed is None else si(final_speed, "m/s", "final_speed", positive=True)
+    a, b = si(acceleration, "m/s^2", "acceleration", positive=True), si(braking, "m/s^2", "braking", positive=True)
+    s = np.arange(n + 1) * DS
+    v = np.sqrt(np.maximum(v0 ** 2 + 2 * a * s, 0)) if v1 >= v0 else np.sqrt(np.maximum(v0 ** 2 - 2 * b * s, 0))
+    v = np.minimum(v, v1) if v1 >= v0 else np.maximum(v, v1)
+    return Maneuver("straight", s, np.zeros(n + 1), v, description=f"{v0:g} to {v1:g} m/s")
+
+
+def lane_change(*, speed: Quantity = "15 m/s", offset: Quantity = "3.5 m") -> Maneuver:
+    """An ISO 3888-2-like double lane change at constant speed: 15 m
+    entry, 13.5 m over to a lane `offset` to the left, 11 m in it, 12.5 m
+    back, 30 m exit; each change a half cosine (continuous heading)."""
+    v = si(speed, "m/s", "speed", positive=True)
+    w = si(offset, "m", "offset", positive=True)
+    x = np.arange(0.0, 15 + 13.5 + 11 + 12.5 + 30, DS)
+    y = np.zeros_like(x)
+    for start, length, sign in ((15.0, 13.5, 1.0), (15 + 13.5 + 11, 12.5, -1.0)):
+        u = np.clip((x - start) / length, 0, 1)
+        y += sign * w * 0.5 * (1 - np.cos(np.pi * u))
+    # Resampled at equal arc length.
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
+    grid = np.arange(0.0, s[-1], DS)
+    return Maneuver("lane change", np.interp(grid, s, x), np.interp(grid, s, y), np.full(len(grid), v),
+                    description=f"{w:g} m offset at {v:g} m/s")

@@ -1,0 +1,237 @@
+"""A ride: the bike, its rider and both coupled tires through a maneuver.
+
+Each step of the multibody model: MuJoCo computes positions and velocities
+(`mj_step1`); the core, in one call (`_core.BikeStepper`), has the rider
+steer and ride, finds each tire's contact and load, steps both coupled
+tires (Magic Formula with relaxation, grip from the tread temperature,
+pressure from the inner air; the thermal models at their own step) and the
+drive, brakes and aero, and writes the forces into MuJoCo's data; MuJoCo
+integrates (`mj_step2`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import pandas as pd
+
+from .. import _core
+from .. import contract as core
+from ..coupled import MECHANICS_DT, _component_configs
+from ..errors import ParameterError
+from ..units import Quantity, si
+from .bike import Bike
+from .maneuvers import Maneuver
+from .multibody import GRAVITY, Multibody
+
+#: Air density, kg/m^3 (ISA sea level, 15 degC).
+AIR_DENSITY = 1.225
+#: A roll beyond this ends the ride as a crash, rad; so does a path error beyond MAX_PATH_ERROR, m.
+CRASH_ROLL = math.radians(70)
+MAX_PATH_ERROR = 5.0
+
+#: The rider's default gains (docs/physics.md, the virtual rider).
+DEFAULT_GAINS = core.RiderGains(preview=1.0, min_preview_distance=4.0, roll=150.0, roll_rate=30.0, steer_rate=4.0,
+                                speed=120.0, speed_integral=30.0, max_lean=math.radians(55))
+
+VEHICLE_CHANNELS: tuple[str, ...] = tuple(_core.VEHICLE_CHANNELS)
+TIRE_CHANNELS: tuple[str, ...] = (*_core.WHEEL_INPUTS, *_core.TIRE_OUTPUTS)
+
+
+@dataclass(frozen=True)
+class Crash:
+    t: float
+    reason: str
+
+    def __str__(self) -> str:
+        return f"crashed at t = {self.t:.1f} s: {self.reason}"
+
+
+@dataclass
+class RideTire:
+    """One tire through the ride: its inputs (`channels`: the wheel state
+    the tire saw, Fz vx slip_ratio slip_angle camber T_air T_track) and its
+    outputs (`forces`: TIRE_OUTPUTS, forces, moments, spin, powers, grip,
+    pressure, layer temperatures), one row per record, SI."""
+
+    table: pd.DataFrame
+
+    @cached_property
+    def channels(self) -> pd.DataFrame:
+        return self.table[list(_core.WHEEL_INPUTS)]
+
+    @cached_property
+    def forces(self) -> pd.DataFrame:
+        return self.table[list(_core.TIRE_OUTPUTS)]
+
+
+@dataclass
+class RideResult:
+    bike: Bike
+    maneuver: Maneuver
+    #: The vehicle's channels (VEHICLE_CHANNELS and the accelerations ax, ay), SI, indexed by t.
+    vehicle: pd.DataFrame
+    front: RideTire
+    rear: RideTire
+    crashed: Crash | None
+    #: Energy the tires' mechanics dissipated, J ({"front"|"rear": {"sliding", "tread"}}).
+    dissipated: dict
+    wall_time: float
+
+    def summary(self) -> dict:
+        v = self.vehicle
+        out = {
+            "bike": self.bike.name,
+            "maneuver": self.maneuver.name,
+            "duration[s]": float(v.index[-1] - v.index[0]) if len(v) else 0.0,
+            "crashed": str(self.crashed) if self.crashed else None,
+            "mean_speed[m/s]": float(v["speed"].mean()),
+            "peak_abs_roll[deg]": float(np.degrees(v["roll"].abs().max())),
+            "realtime_factor[-]": float((v.index[-1] - v.index[0]) / self.wall_time) if self.wall_time > 0 else None,
+        }
+        for end, tire in (("front", self.front), ("rear", self.rear)):
+            f = tire.forces
+            out[end] = {
+                "mean_abs_Fx[N]": float(f["Fx"].abs().mean()),
+                "mean_abs_Fy[N]": float(f["Fy"].abs().mean()),
+                "peak_T_tread_core[degC]": float(f["T_tread_core"].max() - 273.15),
+                "final_T_tread_core[degC]": float(f["T_tread_core"].iloc[-1] - 273.15),
+                "dissipated[J]": {k: float(x) for k, x in self.dissipated[end].items()},
+            }
+        return out
+
+
+def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:
+    base = DEFAULT_GAINS.model_dump()
+    for key, value in (gains or {}).items():
+        if key not in base:
+            raise ParameterError(f"ride: gains key '{key}': unknown; known: {', '.join(base)}")
+        base[key] = float(value)
+    return core.RiderGains(**base)
+
+
+def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGains, t_air: float, t_track: float,
+            record_interval: float) -> core.BikeConfig:
+    from .multibody import wheels_config
+
+    s, m = bike.spec, mb.model
+    wheels = wheels_config(bike, m, core.RigidRolling(stiffness=0.0, damping=0.0, creep=0.0))
+    d, a = s.drive, s.aero
+    return core.BikeConfig(
+        front=wheels.front, rear=wheels.rear,
+        rear_frame_body=m.body("rear_frame").id,
+        steer_dof=mb.dof["steer"], steer_qpos=mb.qpos["steer"],
+        fork_qpos=mb.qpos["fork"], swingarm_qpos=mb.qpos["swingarm"],
+        drive=core.DriveConfig(gearbox_sprocket_centre=[d.gearbox_sprocket_centre[0], 0.0, d.gearbox_sprocket_centre[1]],
+                               gearbox_sprocket_radius=d.gearbox_sprocket_radius,
+                               rear_sprocket_radius=d.rear_sprocket_radius, max_wheel_torque=d.max_wheel_torque),
+        brakes=core.BrakesConfig(front_share=s.brakes.front_share, max_wheel_torque=s.brakes.max_wheel_torque),
+        aero=core.AeroConfig(drag_area=a.drag_area, lift_area=a.lift_area, air_density=AIR_DENSITY,
+                             centre_of_pressure=[a.centre_of_pressure[0], 0.0, a.centre_of_pressure[1]]),
+        path=core.Path(ds=maneuver.ds, x=maneuver.x.tolist(), y=maneuver.y.tolist(), speed=maneuver.speed.tolist()),
+        gains=gains, t_air=t_air, t_track=t_track, gravity=GRAVITY, crash_roll=CRASH_ROLL,
+        max_path_error=MAX_PATH_ERROR, record_interval=record_interval,
+    )
+
+
+def _place(mb: Multibody, maneuver: Maneuver):
+    """The bike upright on the road at the path's start, along it at its
+    start speed, each wheel sunk by its static deflection and rolling."""
+    bike, m, d = mb.bike, mb.model, mb.data
+    sv = bike.side_view
+    psi = maneuver.heading
+    v0 = float(maneuver.speed[0])
+    x_com, _ = bike.centre_of_mass
+    front_share = (x_com - sv.rear_axle[0]) / bike.wheelbase
+    sink = []
+    for end, share in (("front", front_share), ("rear", 1 - front_share)):
+        mf = bike.tires[end]
+        k = _vertical_stiffness(mf)
+        sink.append(share * bike.mass * GRAVITY / k)
+    d.qpos[:] = m.qpos0
+    # The rear contact at the path's start: the rear frame's origin is ahead of it by the rear axle's x.
+    c, s_ = math.cos(psi), math.sin(psi)
+    d.qpos[0:3] = [maneuver.x[0] - c * sv.rear_axle[0], maneuver.y[0] - s_ * sv.rear_axle[0], -float(np.mean(sink))]
+    d.qpos[3:7] = [math.cos(psi / 2), 0.0, 0.0, math.sin(psi / 2)]
+    d.qvel[:] = 0.0
+    d.qvel[0:2] = [v0 * c, v0 * s_]
+    for end, deflection in zip(("front", "rear"), sink):
+        d.qvel[mb.dof[f"{end}_spin"]] = v0 / (bike.radii[end] - deflection)
+
+
+def _vertical_stiffness(tire) -> float:
+    from ..magic_formula import MagicFormula
+
+    return float(MagicFormula.of_tire(tire)["VERTICAL_STIFFNESS"])
+
+
+def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_interval: Quantity = "10 ms",
+         duration: Quantity | None = None, t_air: Quantity = "25 degC", t_track: Quantity = "35 degC",
+         initial_temperature: Quantity | None = None, ribs: int | None = None, thermal_dt: Quantity = "0.1 s",
+         gains: dict | None = None, progress=None) -> RideResult:
+    """Rides `bike` through `maneuver`: until the path ends, `duration`
+    passes, or the rider crashes (a result: `crashed`, not an error).
+    `progress(t, total)` is called about every simulated second."""
+    import time as clock
+
+    import mujoco
+
+    bike = Bike.load(bike) if isinstance(bike, str) else bike
+    if bike.spec.model != "full":
+        raise ParameterError(f"ride: {bike.name} is a benchmark bike (knife edges, no rider): ride a full bike")
+    h = si(dt, "s", "dt", positive=True)
+    rec = si(record_interval, "s", "record_interval", positive=True)
+    ta, tt = si(t_air, "K", "t_air", positive=True), si(t_track, "K", "t_track", positive=True)
+    t0_tire = ta if initial_temperature is None else si(initial_temperature, "K", "initial_temperature", positive=True)
+    total = (maneuver.length / max(float(np.mean(maneuver.speed)), 0.1) * 1.5 if duration is None
+             else si(duration, "s", "duration", positive=True))
+    mb = Multibody(bike, timestep=h)
+    configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, t0_tire, MECHANICS_DT)
+               for end in ("front", "rear")]
+    cfg = _config(bike, mb, maneuver, _gains(bike, gains), ta, tt, rec)
+    try:
+        stepper = _core.BikeStepper(cfg.to_json(), configs[0][1], configs[0][2], configs[1][1], configs[1][2], 0.0)
+    except ValueError as e:
+        raise ParameterError(f"{bike.where}: {e}") from None
+    _place(mb, maneuver)
+    m, d = mb.model, mb.data
+    step1, step2, step = mujoco.mj_step1, mujoco.mj_step2, stepper.step
+    xpos, xmat, xipos, cvel, subtree, qpos, qvel, qfrc, xfrc = (
+        d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.qpos, d.qvel, d.qfrc_applied, d.xfrc_applied)
+    n = int(round(total / h))
+    per_second = max(1, int(round(1.0 / h)))
+    crash = None
+    start = clock.perf_counter()
+    for k in range(n):
+        step1(m, d)
+        crash = step(xpos, xmat, xipos, cvel, subtree, qpos, qvel, qfrc, xfrc, h)
+        if crash is not None:
+            break
+        step2(m, d)
+        if k % 100 == 0:
+            if stepper.finished:
+                break
+            if progress is not None and k % per_second == 0:
+                progress(k * h, total)
+    wall = clock.perf_counter() - start
+    vehicle_raw, front_raw, rear_raw = stepper.records()
+    vehicle = pd.DataFrame(vehicle_raw.reshape(-1, len(VEHICLE_CHANNELS)), columns=list(VEHICLE_CHANNELS)).set_index("t")
+    _accelerations(vehicle)
+    tires = [RideTire(pd.DataFrame(raw.reshape(-1, len(TIRE_CHANNELS)), columns=list(TIRE_CHANNELS),
+                                   index=vehicle.index)) for raw in (front_raw, rear_raw)]
+    dissipated = {e: stepper.dissipated_energy(e) for e in ("front", "rear")}
+    return RideResult(bike, maneuver, vehicle, tires[0], tires[1], Crash(*crash) if crash else None, dissipated, wall)
+
+
+def _accelerations(v: pd.DataFrame):
+    """Forward and lateral (left) acceleration, m/s^2, from the rear axle's velocity."""
+    t = v.index.to_numpy()
+    if len(t) < 3:
+        v["ax"], v["ay"] = 0.0, 0.0
+        return
+    ax_w, ay_w = np.gradient(v["vx_world"].to_numpy(), t), np.gradient(v["vy_world"].to_numpy(), t)
+    c, s = np.cos(v["heading"].to_numpy()), np.sin(v["heading"].to_numpy())
+    v["ax"], v["ay"] = c * ax_w + s * ay_w, -s * ax_w + c * ay_w
