@@ -20,8 +20,9 @@ _EXPORTS = {
     "Tire": "tire", "Telemetry": "telemetry", "ThermalResult": "thermal", "simulate_thermal": "thermal",
     "TireResult": "coupled", "simulate_tire": "coupled", "MagicFormula": "magic_formula", "TirFile": "tir",
     "Brush": "brush", "RunSpec": "runs", "Numerics": "runs", "Mechanics": "runs", "run": "runs",
+    "ride": "vehicle.ride",
 }
-_MODULES = ("maneuvers", "errors")
+_MODULES = ("maneuvers", "errors", "vehicle")
 
 __all__ = [*_EXPORTS, *_MODULES]
 __version__ = "0.1.0"
@@ -43,7 +44,7 @@ def __dir__():
 
 
 if TYPE_CHECKING:
-    from . import errors, maneuvers
+    from . import errors, maneuvers, vehicle
     from .brush import Brush
     from .coupled import TireResult, simulate_tire
     from .magic_formula import MagicFormula
@@ -52,3 +53,4 @@ if TYPE_CHECKING:
     from .thermal import ThermalResult, simulate_thermal
     from .tir import TirFile
     from .tire import Tire
+    from .vehicle.ride import ride

@@ -1,7 +1,11 @@
 """The motorcycle: bikes as data (`Bike`), their multibody model on MuJoCo
-(`multibody`), and the linearized straight-running motion (`eigenvalues`)."""
+(`multibody`), the linearized straight-running motion (`eigenvalues`), the
+maneuvers (`maneuvers`) and the ride (`ride`: the bike, its rider and both
+coupled tires through a maneuver)."""
 
+from . import maneuvers
 from .bike import Bike
 from .linear import eigenvalues
+from .ride import ride
 
-__all__ = ["Bike", "eigenvalues"]
+__all__ = ["Bike", "eigenvalues", "maneuvers", "ride"]

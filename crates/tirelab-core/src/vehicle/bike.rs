@@ -102,6 +102,10 @@ named_record! {
         vx_world: "vx_world",
         vy_world: "vy_world",
         vz_world: "vz_world",
+        /// The centre of mass of the whole bike and rider, m.
+        com_x: "com_x",
+        com_y: "com_y",
+        com_z: "com_z",
     }
 }
 
@@ -126,6 +130,12 @@ struct TiredWheel {
     brake: f64,
 }
 
+/// Below this load on the other wheel the rider eases off the drive (the
+/// front lifting) or the brakes (the rear lifting), in proportion, N.
+const LIFT_LOAD: f64 = 150.0;
+/// A frame pitched beyond this has flipped over, rad.
+const CRASH_PITCH: f64 = 0.8;
+
 /// The slips beyond which a tire counts as saturated when the bike falls.
 const SATURATED_SLIP_ANGLE: f64 = 0.2;
 const SATURATED_SLIP_RATIO: f64 = 0.3;
@@ -141,6 +151,8 @@ pub struct BikeModel {
     commands: Commands,
     drive_torque: f64,
     crash: Option<Crash>,
+    /// The rear frame's pitch at the last step, rad (nose up positive).
+    pitch: f64,
     /// Recorded rows: vehicle, then front and rear wheel state and tire output.
     pub vehicle: Vec<f64>,
     pub tires: [Vec<f64>; 2],
@@ -176,7 +188,9 @@ impl BikeModel {
                 return Err(ConfigError::new(&format!("bike.{key}"), "the tire needs a Magic Formula (its load and rolling radius)"));
             }
         }
-        let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.gravity, cfg.drive.max_wheel_torque)?;
+        let brakes = &cfg.brakes;
+        let total_brake = if brakes.front_share > 0.0 { brakes.max_wheel_torque / brakes.front_share } else { brakes.max_wheel_torque };
+        let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.gravity, (cfg.drive.max_wheel_torque, total_brake))?;
         let wheel = |c: &WheelConfig, key: &str, tire: TireComponent| -> Result<TiredWheel, ConfigError> {
             let state = WheelState { fz: 0.0, vx: 0.0, slip_ratio: 0.0, slip_angle: 0.0, camber: 0.0, t_air: cfg.t_air, t_track: cfg.t_track };
             Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0 })
@@ -194,6 +208,7 @@ impl BikeModel {
             commands: Commands::default(),
             drive_torque: 0.0,
             crash: None,
+            pitch: 0.0,
             vehicle: Vec::new(),
             tires: [Vec::new(), Vec::new()],
             cfg,
@@ -225,7 +240,8 @@ impl BikeModel {
         self.commands.finished
     }
 
-    fn sensed(&self, s: &BodyStates) -> Sensed {
+    /// What the rider senses, and the frame's pitch.
+    fn sensed(&self, s: &BodyStates) -> (Sensed, f64) {
         let b = self.cfg.rear_frame_body;
         let m = &s.xmat[9 * b..9 * b + 9];
         let (forward, left) = ([m[0], m[3], m[6]], [m[1], m[4], m[7]]);
@@ -235,7 +251,7 @@ impl BikeModel {
         let p = [s.xpos[3 * rear], s.xpos[3 * rear + 1], s.xpos[3 * rear + 2]];
         let v = s.point_velocity(rear, p);
         let w = s.angular_velocity(b);
-        Sensed {
+        let sensed = Sensed {
             x: p[0],
             y: p[1],
             heading,
@@ -243,7 +259,8 @@ impl BikeModel {
             roll,
             roll_rate: w[0] * forward[0] + w[1] * forward[1] + w[2] * forward[2],
             steer_rate: s.qvel[self.cfg.steer_dof],
-        }
+        };
+        (sensed, forward[2].clamp(-1.0, 1.0).asin())
     }
 
     /// The bike's forces over the next step `dt`: rider, tires (stepped by
@@ -253,16 +270,19 @@ impl BikeModel {
         if self.crash.is_some() {
             return Ok(self.crash.as_ref());
         }
-        let sensed = self.sensed(s);
+        let (sensed, pitch) = self.sensed(s);
+        self.pitch = pitch;
         self.commands = self.rider.command(&sensed, dt);
         let frame = self.cfg.rear_frame_body;
         for body in [frame, self.front.wheel.link.body, self.rear.wheel.link.body] {
             xfrc_applied[6 * body..6 * body + 6].fill(0.0);
         }
         // The rider's wheel torque: the drive at the rear, or both brakes.
+        // A rider feels a wheel go light: less drive as the front lifts, less brake as the rear does.
         let u = self.commands.wheel_torque;
-        self.drive_torque = u.clamp(0.0, self.cfg.drive.max_wheel_torque);
-        let brake = (-u).max(0.0);
+        let ease = |fz: f64| (fz / LIFT_LOAD).clamp(0.0, 1.0);
+        self.drive_torque = u.clamp(0.0, self.cfg.drive.max_wheel_torque) * ease(self.front.state.fz);
+        let brake = (-u).max(0.0) * ease(self.rear.state.fz);
         let share = self.cfg.brakes.front_share;
         let front_max = self.cfg.brakes.max_wheel_torque;
         let rear_max = if share > 0.0 { front_max * (1.0 - share) / share } else { front_max };
@@ -363,6 +383,9 @@ impl BikeModel {
             vx_world: v[0],
             vy_world: v[1],
             vz_world: v[2],
+            com_x: s.root_com[0],
+            com_y: s.root_com[1],
+            com_z: s.root_com[2],
         };
         self.vehicle.extend_from_slice(&r.as_array());
         for (rec, w) in self.tires.iter_mut().zip([&self.front, &self.rear]) {
@@ -381,6 +404,8 @@ impl BikeModel {
                 (false, false) => "lost balance (capsize)",
             };
             Some(format!("fell over at {:.0} deg of roll: {cause}", sensed.roll.to_degrees()))
+        } else if self.pitch.abs() > CRASH_PITCH {
+            Some(format!("flipped over at {:.0} deg of pitch", self.pitch.to_degrees()))
         } else if self.commands.lateral_error.abs() > self.cfg.max_path_error {
             Some(format!("left the path by {:.1} m", self.commands.lateral_error.abs()))
         } else if !sensed.speed.is_finite() {

@@ -87,8 +87,9 @@ pub struct Rider {
     gravity: f64,
     nearest: usize,
     speed_error_integral: f64,
-    /// The integral's bound, so that it cannot wind up beyond the torques' reach, m.
-    integral_limit: f64,
+    /// The largest drive and brake torques (N m): the speed error is not
+    /// integrated while the torque asked for is beyond them (no wind-up).
+    torque_limits: (f64, f64),
 }
 
 impl Path {
@@ -126,14 +127,13 @@ impl Path {
 }
 
 impl Rider {
-    pub fn new(path: Path, gains: RiderGains, gravity: f64, max_wheel_torque: f64) -> Result<Self, ConfigError> {
+    pub fn new(path: Path, gains: RiderGains, gravity: f64, torque_limits: (f64, f64)) -> Result<Self, ConfigError> {
         path.validate()?;
         let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.max_lean];
         if g.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(ConfigError::new("rider.gains", "must be finite and not negative"));
         }
-        let integral_limit = if gains.speed_integral > 0.0 { max_wheel_torque / gains.speed_integral } else { 0.0 };
-        Ok(Self { path, gains, gravity, nearest: 0, speed_error_integral: 0.0, integral_limit })
+        Ok(Self { path, gains, gravity, nearest: 0, speed_error_integral: 0.0, torque_limits })
     }
 
     pub fn path(&self) -> &Path {
@@ -174,8 +174,12 @@ impl Rider {
         let steer_torque = -g.roll * (s.roll - target_roll) - g.roll_rate * s.roll_rate - g.steer_rate * s.steer_rate;
         let target_speed = self.path.at(station).2;
         let error = target_speed - s.speed;
-        self.speed_error_integral = (self.speed_error_integral + error * dt).clamp(-self.integral_limit, self.integral_limit);
-        let wheel_torque = g.speed * error + g.speed_integral * self.speed_error_integral;
+        let integral = self.speed_error_integral + error * dt;
+        let wheel_torque = g.speed * error + g.speed_integral * integral;
+        let (drive, brake) = self.torque_limits;
+        if !(wheel_torque > drive && error > 0.0 || wheel_torque < -brake && error < 0.0) {
+            self.speed_error_integral = integral;
+        }
         let finished = station + reach >= self.path.length();
         Commands { steer_torque, wheel_torque, target_roll, station, lateral_error, target_speed, finished }
     }

@@ -1,0 +1,82 @@
+"""Riding the Pre-Moto3: maneuvers built and ridden, what the result holds,
+a crash as a result, a wheel in the air as a normal case, and bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+import tirelab
+from tirelab.errors import ParameterError
+from tirelab.vehicle import maneuvers as mv
+from tirelab.vehicle.ride import TIRE_CHANNELS, VEHICLE_CHANNELS, ride
+
+
+@pytest.fixture(scope="module")
+def slaloms():
+    return {line: ride("pre_moto3", mv.slalom(line=line, cones=6)) for line in ("tight", "wide")}
+
+
+def test_both_slalom_lines_are_ridden_on_the_line(slaloms):
+    for line, r in slaloms.items():
+        assert r.crashed is None, line
+        v = r.vehicle
+        assert v["lateral_error"].abs().max() < 0.5
+        # Past the last cone: the path's length, at the target speeds.
+        assert v["station"].iloc[-1] > r.maneuver.length - 20
+        assert set(VEHICLE_CHANNELS) - {"t"} <= set(v.columns) and {"ax", "ay"} <= set(v.columns)
+        assert list(r.front.table.columns) == list(TIRE_CHANNELS)
+        assert np.isfinite(r.rear.forces.to_numpy()).all()
+    # The wide line leans further and loads the tires sideways more.
+    assert slaloms["wide"].vehicle["roll"].abs().max() > slaloms["tight"].vehicle["roll"].abs().max()
+    assert slaloms["wide"].rear.forces["Fy"].abs().mean() > slaloms["tight"].rear.forces["Fy"].abs().mean()
+
+
+def test_the_tires_heat_and_the_summary_says_so(slaloms):
+    s = slaloms["tight"].summary()
+    for end in ("front", "rear"):
+        assert s[end]["peak_T_tread_core[degC]"] > 25.0  # from 25 degC
+        assert s[end]["dissipated[J]"]["sliding"] > 0
+    assert s["crashed"] is None and s["mean_speed[m/s]"] > 5
+
+
+def test_the_names_the_issue_gives():
+    assert tirelab.ride is ride
+    assert tirelab.vehicle.maneuvers.slalom is mv.slalom
+
+
+def test_a_turn_beyond_grip_is_a_crash_not_an_error():
+    r = ride("pre_moto3", mv.steady_turn(radius="20 m", speed="16.5 m/s", duration="8 s"))  # 1.39 g
+    assert r.crashed is not None
+    assert str(r.crashed).startswith(f"crashed at t = {r.crashed.t:.1f} s: fell over at")
+    assert "saturated" in r.crashed.reason
+    assert r.vehicle.index[-1] == pytest.approx(r.crashed.t, abs=0.011)
+
+
+def test_a_wheel_in_the_air_is_a_normal_case():
+    """Full throttle from 5 m/s lifts the front (a wheelie): its load is 0,
+    the ride goes on, the rider eases the drive."""
+    r = ride("pre_moto3", mv.straight(length="120 m", speed="5 m/s", final_speed="30 m/s", acceleration="10 m/s^2"))
+    assert r.crashed is None
+    assert (r.front.channels["Fz"] == 0).any()
+    assert np.isfinite(r.front.forces.to_numpy()).all()
+
+
+def test_hard_braking_stops_without_flipping():
+    r = ride("pre_moto3", mv.straight(length="120 m", speed="25 m/s", final_speed="2 m/s", braking="12 m/s^2"))
+    assert r.crashed is None
+    assert r.vehicle["speed"].iloc[-1] < 5 and r.vehicle["speed"].min() > 0
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: mv.slalom(cones=1), "a slalom needs 2 cones or more"),
+    (lambda: mv.slalom(line="medium"), "line = 'medium': one of tight, wide"),
+    (lambda: mv.slalom(apex_radius="60 m", cone_spacing="10 m"), "cannot pass cones"),
+    (lambda: mv.steady_turn(radius="10 m", speed="20 m/s"), "above 1.5 g"),
+    (lambda: mv.slalom(speed="-3 m/s"), "speed"),
+    (lambda: ride("meijaard_benchmark", mv.straight()), "benchmark bike"),
+])
+def test_bad_maneuvers_are_one_line_errors(build, message):
+    with pytest.raises(ParameterError, match=message) as e:
+        build()
+    assert "\n" not in str(e.value)
