@@ -177,9 +177,9 @@ def built_configs():
     yield "MfParams", tirelab.MagicFormula.load("MagicFormula62_Parameters").params
     mb = Multibody(Bike.load("pre_moto3"), contact=contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
     yield "WheelsConfig", wheels_config(mb.bike, mb.model, contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
-    from tirelab.vehicle import maneuvers, ride
+    from tirelab.vehicle import maneuvers, rides
 
-    yield "BikeConfig", ride._config(mb.bike, mb, maneuvers.straight(length="10 m"), ride.DEFAULT_GAINS, 298.0, 308.0, 0.01)
+    yield "BikeConfig", rides._config(mb.bike, mb, maneuvers.straight(length="10 m"), rides.DEFAULT_GAINS, 298.0, 308.0, 0.01)
 
 
 def test_what_the_builders_send_fits_the_core_and_is_accepted():

@@ -9,7 +9,7 @@ import pytest
 import tirelab
 from tirelab.errors import ParameterError
 from tirelab.vehicle import maneuvers as mv
-from tirelab.vehicle.ride import TIRE_CHANNELS, VEHICLE_CHANNELS, ride
+from tirelab.vehicle.rides import TIRE_CHANNELS, VEHICLE_CHANNELS, ride
 
 
 @pytest.fixture(scope="module")

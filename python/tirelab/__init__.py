@@ -20,7 +20,7 @@ _EXPORTS = {
     "Tire": "tire", "Telemetry": "telemetry", "ThermalResult": "thermal", "simulate_thermal": "thermal",
     "TireResult": "coupled", "simulate_tire": "coupled", "MagicFormula": "magic_formula", "TirFile": "tir",
     "Brush": "brush", "RunSpec": "runs", "Numerics": "runs", "Mechanics": "runs", "run": "runs",
-    "ride": "vehicle.ride",
+    "ride": "vehicle.rides",
 }
 _MODULES = ("maneuvers", "errors", "vehicle")
 
@@ -53,4 +53,4 @@ if TYPE_CHECKING:
     from .thermal import ThermalResult, simulate_thermal
     from .tir import TirFile
     from .tire import Tire
-    from .vehicle.ride import ride
+    from .vehicle.rides import ride

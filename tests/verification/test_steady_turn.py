@@ -25,7 +25,7 @@ from scipy.optimize import brentq
 
 from tirelab.vehicle import Bike
 from tirelab.vehicle import maneuvers as mv
-from tirelab.vehicle.ride import ride
+from tirelab.vehicle.rides import ride
 from tirelab.vehicle.multibody import GRAVITY
 
 CASES = [(20, 8), (40, 14), (80, 22), (150, 30)]

@@ -6,6 +6,6 @@ coupled tires through a maneuver)."""
 from . import maneuvers
 from .bike import Bike
 from .linear import eigenvalues
-from .ride import ride
+from .rides import ride
 
 __all__ = ["Bike", "eigenvalues", "maneuvers", "ride"]
