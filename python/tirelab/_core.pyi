@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 __all__ = [
     "BRUSH_INPUTS", "BRUSH_OUTPUTS", "BrushStepper", "CoupledStepper", "ENERGY_TERMS", "INPUT_CHANNELS", "LAYER_NAMES",
     "MF_INPUTS", "MF_LIMIT_NAMES", "MF_OUTPUTS", "MF_VERTICAL_INPUTS", "MagicFormula", "MfStepper",
-    "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "VEHICLE_CHANNELS", "WHEEL_INPUTS", "Wheels", "BikeStepper",
+    "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "VEHICLE_CHANNELS", "WHEEL_INPUTS", "WORK_NAMES", "Wheels", "BikeStepper",
     "config_schema", "mf_parameter_names",
 ]
 
@@ -22,6 +22,8 @@ __all__ = [
 INPUT_CHANNELS: list[str]
 #: The channels a ride records of the vehicle (`BikeStepper.records`).
 VEHICLE_CHANNELS: list[str]
+#: Where `BikeStepper.work` books the work of the applied forces, J.
+WORK_NAMES: list[str]
 #: Layers from the tread surface inwards.
 LAYER_NAMES: list[str]
 #: Cumulative energy terms, J.
@@ -201,6 +203,7 @@ class BikeStepper:
     ) -> tuple[float, str] | None: ...
     def records(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def dissipated_energy(self, tire: str) -> HeatEnergies: ...
+    def work(self) -> dict[str, float]: ...
     @property
     def time(self) -> float: ...
     @property

@@ -815,6 +815,16 @@ impl BikeStepper {
         self.bike.path_length()
     }
 
+    /// The work of each applied force so far, J (WORK_NAMES: each tire, the
+    /// chain on the wheel and on the frame, aero, the rider's steering, each brake).
+    fn work<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, w) in tirelab_core::vehicle::bike::WORK_NAMES.iter().zip(self.bike.work()) {
+            d.set_item(name, w)?;
+        }
+        Ok(d)
+    }
+
     /// The rider's preview has reached the path's end: the maneuver is over.
     #[getter]
     fn finished(&self) -> bool {
@@ -857,6 +867,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Wheels>()?;
     m.add_class::<BikeStepper>()?;
     m.add("VEHICLE_CHANNELS", tirelab_core::vehicle::bike::VehicleRecord::NAMES.to_vec())?;
+    m.add("WORK_NAMES", tirelab_core::vehicle::bike::WORK_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(mf_parameter_names, m)?)?;
     m.add_function(wrap_pyfunction!(config_schema, m)?)?;
     m.add("INPUT_CHANNELS", INPUT_CHANNELS.to_vec())?;

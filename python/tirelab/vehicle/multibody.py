@@ -73,8 +73,9 @@ def _spring(name: str, kind: str, axis, spring) -> str:
             f'springref="{ref:.17g}" damping="{damping:.17g}" range="{low:.17g} {high:.17g}"/>')
 
 
-def mjcf(bike: Bike, *, timestep: float, integrator: str = "implicitfast") -> str:
-    """The MJCF text of the bike's model."""
+def mjcf(bike: Bike, *, timestep: float, integrator: str = "implicitfast", energy: bool = False) -> str:
+    """The MJCF text of the bike's model (`energy`: MuJoCo computes the
+    kinetic and potential energy, springs included, in `data.energy`)."""
     sv, bodies = bike.side_view, bike.bodies()
     full = bike.spec.model == "full"
     up = np.array([sv.steering_axis[0], 0.0, sv.steering_axis[1]])
@@ -97,7 +98,7 @@ def mjcf(bike: Bike, *, timestep: float, integrator: str = "implicitfast") -> st
         rear, front = wheel("rear", rear_axle, np.zeros(3)), wheel("front", front_axle, h)
     return f"""<mujoco model="{bike.name}">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{timestep:.17g}" integrator="{integrator}" gravity="0 0 {-GRAVITY}"><flag contact="disable"/></option>
+  <option timestep="{timestep:.17g}" integrator="{integrator}" gravity="0 0 {-GRAVITY}"><flag contact="disable"{' energy="enable"' if energy else ''}/></option>
   <worldbody>
     <body name="rear_frame"><freejoint name="root"/>{_inertial(bodies["rear_frame"], np.zeros(3))}{rider}{rear}
       <body name="steering" pos="{_vec(h)}"><joint name="steer" type="hinge" axis="{_vec(up)}"/>
@@ -128,12 +129,12 @@ class Multibody:
     velocity in the world frame, angular in the rear frame's)."""
 
     def __init__(self, bike: Bike, *, contact: core.RigidRolling | None = None, timestep: float = 1e-3,
-                 integrator: str = "implicitfast"):
+                 integrator: str = "implicitfast", energy: bool = False):
         import mujoco
 
         self.mujoco = mujoco
         self.bike = bike
-        self.model = mujoco.MjModel.from_xml_string(mjcf(bike, timestep=timestep, integrator=integrator))
+        self.model = mujoco.MjModel.from_xml_string(mjcf(bike, timestep=timestep, integrator=integrator, energy=energy))
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.dof = dict(zip(("x", "y", "z", "roll", "pitch", "yaw"), range(6)))

@@ -79,6 +79,10 @@ class RideResult:
     crashed: Crash | None
     #: Energy the tires' mechanics dissipated, J ({"front"|"rear": {"sliding", "tread"}}).
     dissipated: dict
+    #: Work of each applied force, J (`_core.WORK_NAMES`), and the multibody's
+    #: mechanical energy (kinetic and potential, springs included) at the start and end, J.
+    work: dict
+    energy: tuple[float, float]
     wall_time: float
 
     def summary(self) -> dict:
@@ -188,7 +192,7 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     t0_tire = ta if initial_temperature is None else si(initial_temperature, "K", "initial_temperature", positive=True)
     total = (maneuver.length / max(float(np.mean(maneuver.speed)), 0.1) * 1.5 if duration is None
              else si(duration, "s", "duration", positive=True))
-    mb = Multibody(bike, timestep=h)
+    mb = Multibody(bike, timestep=h, energy=True)
     configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, t0_tire, MECHANICS_DT)
                for end in ("front", "rear")]
     cfg = _config(bike, mb, maneuver, _gains(bike, gains), ta, tt, rec)
@@ -198,6 +202,8 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
         raise ParameterError(f"{bike.where}: {e}") from None
     _place(mb, maneuver)
     m, d = mb.model, mb.data
+    mujoco.mj_forward(m, d)
+    energy0 = float(d.energy.sum())
     step1, step2, step = mujoco.mj_step1, mujoco.mj_step2, stepper.step
     xpos, xmat, xipos, cvel, subtree, qpos, qvel, qfrc, xfrc = (
         d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.qpos, d.qvel, d.qfrc_applied, d.xfrc_applied)
@@ -223,7 +229,12 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     tires = [RideTire(pd.DataFrame(raw.reshape(-1, len(TIRE_CHANNELS)), columns=list(TIRE_CHANNELS),
                                    index=vehicle.index)) for raw in (front_raw, rear_raw)]
     dissipated = {e: stepper.dissipated_energy(e) for e in ("front", "rear")}
-    return RideResult(bike, maneuver, vehicle, tires[0], tires[1], Crash(*crash) if crash else None, dissipated, wall)
+    if crash is None:  # the state after the last step, and the ledger closed on it
+        step1(m, d)
+        stepper.step(xpos, xmat, xipos, cvel, subtree, qpos, qvel, qfrc, xfrc, h)
+    energy = (energy0, float(d.energy.sum()))
+    return RideResult(bike, maneuver, vehicle, tires[0], tires[1], Crash(*crash) if crash else None, dissipated,
+                      stepper.work(), energy, wall)
 
 
 def _accelerations(v: pd.DataFrame):

@@ -100,6 +100,19 @@ enum Model {
     },
 }
 
+/// The power the Magic Formula's forces dissipate in the patch, W: the
+/// work the wheel loses to them, `-(Fx Vsx + Fy Vsy + Mz omega sin(gamma))`
+/// with the contact slip velocities `Vsx = -kappa' |vx|`, `Vsy = tan(alpha')
+/// |vx|` and the spin of a cambered wheel about the road normal, `omega
+/// sin(gamma)` (its turn slip, against which the aligning moment works),
+/// never negative. The source's eq. 8 (`|Fx kappa' vx| + |Fy tan(alpha')
+/// vx|`) is this without camber, where each force opposes its slip; with
+/// camber the camber thrust is not dissipative and the aligning moment is
+/// (docs/physics.md, section 11).
+fn sliding_power(o: &MfOutput, kappa: f64, alpha: f64, v: f64, camber: f64) -> f64 {
+    (o.fx * kappa * v - o.fy * alpha.tan() * v - o.mz * o.omega * camber.sin()).max(0.0)
+}
+
 /// The mechanics of a tire stepped in time: substeps, slip relaxation and
 /// the heat they dissipate. The one stepping code of the core.
 pub struct Mechanics {
@@ -224,7 +237,7 @@ impl Mechanics {
                 *last = o;
                 *contact = (input.kappa, input.alpha);
                 let v = w.vx.abs();
-                let friction_power = (o.fx * input.kappa * v).abs() + (o.fy * input.alpha.tan() * v).abs();
+                let friction_power = sliding_power(&o, input.kappa, input.alpha, v, w.camber);
                 MechanicsOutput {
                     fx: o.fx,
                     fy: o.fy,
@@ -362,9 +375,10 @@ mod tests {
         }
     }
 
-    /// Paper eq. 8: the sliding power is |Fx kappa' |vx|| + |Fy tan(alpha') |vx||,
-    /// the forces times the slip speeds of the contact slips (here mid-transient,
-    /// so not the wheel's slips), in one substep.
+    /// The sliding power is Fx kappa' |vx| - Fy tan(alpha') |vx| - Mz omega
+    /// sin(gamma), the forces times the slip speeds of the contact slips (here
+    /// mid-transient, so not the wheel's slips), in one substep; at zero
+    /// camber the source's eq. 8, |Fx kappa' vx| + |Fy tan(alpha') vx|.
     #[test]
     fn friction_power_is_the_forces_times_the_contact_slip_speeds() {
         let mut m = transient();
@@ -374,9 +388,16 @@ mod tests {
         for _ in 0..3 {
             let o = m.advance(&wheel(1100.0, vx, -0.05, 0.04, 0.2), &c, 1e-3);
             assert!(o.kappa_contact < 0.0 && o.kappa_contact > -0.05 && o.alpha_contact > 0.0 && o.alpha_contact < 0.04);
-            let expected = (o.fx * o.kappa_contact * vx).abs() + (o.fy * o.alpha_contact.tan() * vx).abs();
-            assert!(o.fx.abs() > 10.0 && o.fy.abs() > 10.0);
+            let expected = o.fx * o.kappa_contact * vx - o.fy * o.alpha_contact.tan() * vx - o.mz * o.omega * 0.2f64.sin();
+            assert!(o.fx.abs() > 10.0 && o.fy.abs() > 10.0 && o.mz.abs() > 0.1);
             assert!((o.friction_power - expected).abs() < 1e-12 * expected, "{} vs {expected}", o.friction_power);
+        }
+        // Upright, each force opposes its slip: eq. 8.
+        let mut m = transient();
+        for _ in 0..3 {
+            let o = m.advance(&wheel(1100.0, vx, -0.05, 0.04, 0.0), &c, 1e-3);
+            let eq8 = (o.fx * o.kappa_contact * vx).abs() + (o.fy * o.alpha_contact.tan() * vx).abs();
+            assert!((o.friction_power - eq8).abs() < 1e-12 * eq8, "{} vs {eq8}", o.friction_power);
         }
     }
 

@@ -10,7 +10,7 @@ use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::contact::{contact, Contact, Road, Vec3};
-use super::multibody::{apply_force, BodyStates};
+use super::multibody::{BodyStates, Wrench};
 use super::rider::{Commands, Path, Rider, RiderGains, Sensed};
 use super::wheels::{Wheel, WheelConfig};
 use crate::mechanics::mf::MfInput;
@@ -112,6 +112,44 @@ named_record! {
 const N_WHEEL: usize = WheelState::NAMES.len();
 const N_TIRE: usize = TireOutput::NAMES.len();
 
+/// Where the work done on the bike is booked (`BikeModel::work`).
+pub const WORK_NAMES: [&str; 8] = ["tire_front", "tire_rear", "drive_wheel", "drive_frame", "aero", "steering", "brake_front", "brake_rear"];
+const N_WRENCH: usize = 5;
+const N_SOURCES: usize = WORK_NAMES.len();
+
+/// The work of each applied force over the ride, by the trapezoidal rule
+/// on its power at the start and at the end of each step (the force held
+/// over the step), J.
+#[derive(Debug, Clone, Default)]
+struct Ledger {
+    wrenches: [Wrench; N_WRENCH],
+    /// Degree of freedom and generalized force of the steering and brake torques.
+    torques: [(usize, f64); N_SOURCES - N_WRENCH],
+    power_at_start: [f64; N_SOURCES],
+    dt: f64,
+    work: [f64; N_SOURCES],
+}
+
+impl Ledger {
+    fn powers(&self, s: &BodyStates) -> [f64; N_SOURCES] {
+        std::array::from_fn(|i| if i < N_WRENCH { self.wrenches[i].power(s) } else { let (d, q) = self.torques[i - N_WRENCH]; q * s.qvel[d] })
+    }
+
+    /// Closes the last step at the state it ended in.
+    fn close(&mut self, s: &BodyStates) {
+        let end = self.powers(s);
+        for i in 0..N_SOURCES {
+            self.work[i] += 0.5 * (self.power_at_start[i] + end[i]) * self.dt;
+        }
+    }
+
+    /// Opens a step of `dt` with the forces now held.
+    fn open(&mut self, s: &BodyStates, dt: f64) {
+        self.power_at_start = self.powers(s);
+        self.dt = dt;
+    }
+}
+
 /// Why a ride ended early.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Crash {
@@ -128,6 +166,8 @@ struct TiredWheel {
     forces: (f64, f64),
     /// The brake torque of this step, N m.
     brake: f64,
+    /// The rolling radius of the slip (effective, at the camber), m.
+    rolling_radius: f64,
 }
 
 /// Below this load on the other wheel the rider eases off the drive (the
@@ -153,6 +193,7 @@ pub struct BikeModel {
     crash: Option<Crash>,
     /// The rear frame's pitch at the last step, rad (nose up positive).
     pitch: f64,
+    ledger: Ledger,
     /// Recorded rows: vehicle, then front and rear wheel state and tire output.
     pub vehicle: Vec<f64>,
     pub tires: [Vec<f64>; 2],
@@ -193,7 +234,7 @@ impl BikeModel {
         let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.gravity, (cfg.drive.max_wheel_torque, total_brake))?;
         let wheel = |c: &WheelConfig, key: &str, tire: TireComponent| -> Result<TiredWheel, ConfigError> {
             let state = WheelState { fz: 0.0, vx: 0.0, slip_ratio: 0.0, slip_angle: 0.0, camber: 0.0, t_air: cfg.t_air, t_track: cfg.t_track };
-            Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0 })
+            Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0, rolling_radius: 0.0 })
         };
         let front = wheel(&cfg.front, "bike.front", front)?;
         let rear = wheel(&cfg.rear, "bike.rear", rear)?;
@@ -209,6 +250,7 @@ impl BikeModel {
             drive_torque: 0.0,
             crash: None,
             pitch: 0.0,
+            ledger: Ledger::default(),
             vehicle: Vec::new(),
             tires: [Vec::new(), Vec::new()],
             cfg,
@@ -225,6 +267,11 @@ impl BikeModel {
 
     pub fn tire(&self, rear: bool) -> &TireComponent {
         if rear { &self.rear.tire } else { &self.front.tire }
+    }
+
+    /// The work of each applied force so far (WORK_NAMES), J.
+    pub fn work(&self) -> [f64; N_SOURCES] {
+        self.ledger.work
     }
 
     pub fn path_length(&self) -> f64 {
@@ -270,6 +317,7 @@ impl BikeModel {
         if self.crash.is_some() {
             return Ok(self.crash.as_ref());
         }
+        self.ledger.close(s);
         let (sensed, pitch) = self.sensed(s);
         self.pitch = pitch;
         self.commands = self.rider.command(&sensed, dt);
@@ -289,15 +337,25 @@ impl BikeModel {
         self.front.brake = (brake * share).min(front_max);
         self.rear.brake = (brake * (1.0 - share)).min(rear_max);
         let mut contacts = [None, None];
+        let mut brakes = [(0, 0.0); 2];
         for (i, w) in [&mut self.front, &mut self.rear].into_iter().enumerate() {
-            let c = step_tire(w, s, &self.road, xfrc_applied, dt)?;
+            let (c, wrench) = step_tire(w, s, &self.road, dt)?;
             contacts[i] = c;
-            let spin = s.qvel[w.wheel.link.spin_dof];
-            qfrc_applied[w.wheel.link.spin_dof] = -w.brake * (spin / 1.0).clamp(-1.0, 1.0);
+            self.ledger.wrenches[i] = wrench;
+            let dof = w.wheel.link.spin_dof;
+            brakes[i] = (dof, -w.brake * s.qvel[dof].clamp(-1.0, 1.0));
         }
-        self.apply_drive(s, xfrc_applied);
-        self.apply_aero(s, xfrc_applied);
-        qfrc_applied[self.cfg.steer_dof] = self.commands.steer_torque;
+        let [wheel, frame] = self.drive(s);
+        let aero = self.aero(s);
+        self.ledger.wrenches[2..].copy_from_slice(&[wheel, frame, aero]);
+        self.ledger.torques = [(self.cfg.steer_dof, self.commands.steer_torque), brakes[0], brakes[1]];
+        for w in &self.ledger.wrenches {
+            w.add_to(xfrc_applied);
+        }
+        for (dof, q) in self.ledger.torques {
+            qfrc_applied[dof] = q;
+        }
+        self.ledger.open(s, dt);
         self.time += dt;
         if self.time >= self.next_record - 1e-9 * dt {
             self.record(s, qpos, &sensed);
@@ -310,13 +368,13 @@ impl BikeModel {
     /// The chain's pull along its upper run, from the rear sprocket's top
     /// to the gearbox sprocket's: on the rear wheel at the one, on the
     /// frame at the other.
-    fn apply_drive(&self, s: &BodyStates, xfrc: &mut [f64]) {
-        if self.drive_torque == 0.0 {
-            return;
-        }
-        let d = &self.cfg.drive;
+    fn drive(&self, s: &BodyStates) -> [Wrench; 2] {
         let rear = self.rear.wheel.link.body;
         let frame = self.cfg.rear_frame_body;
+        if self.drive_torque == 0.0 {
+            return [Wrench { body: rear, ..Default::default() }, Wrench { body: frame, ..Default::default() }];
+        }
+        let d = &self.cfg.drive;
         let axle = [s.xpos[3 * rear], s.xpos[3 * rear + 1], s.xpos[3 * rear + 2]];
         let m = &s.xmat[9 * frame..9 * frame + 9];
         let g = d.gearbox_sprocket_centre;
@@ -336,11 +394,10 @@ impl BikeModel {
         let len = norm(run);
         let tension = self.drive_torque / d.rear_sprocket_radius;
         let f: Vec3 = std::array::from_fn(|i| tension * run[i] / len);
-        apply_force(xfrc, s, rear, f, t1);
-        apply_force(xfrc, s, frame, [-f[0], -f[1], -f[2]], t2);
+        [Wrench::at_point(s, rear, f, t1), Wrench::at_point(s, frame, [-f[0], -f[1], -f[2]], t2)]
     }
 
-    fn apply_aero(&self, s: &BodyStates, xfrc: &mut [f64]) {
+    fn aero(&self, s: &BodyStates) -> Wrench {
         let a = &self.cfg.aero;
         let frame = self.cfg.rear_frame_body;
         let m = &s.xmat[9 * frame..9 * frame + 9];
@@ -351,7 +408,7 @@ impl BikeModel {
         let speed = norm(v);
         let q = 0.5 * a.air_density * speed;
         let f = [-q * a.drag_area * v[0], -q * a.drag_area * v[1], -q * a.drag_area * v[2] + q * speed * a.lift_area];
-        apply_force(xfrc, s, frame, f, p);
+        Wrench::at_point(s, frame, f, p)
     }
 
     fn record(&mut self, s: &BodyStates, qpos: &[f64], sensed: &Sensed) {
@@ -421,9 +478,9 @@ impl BikeModel {
 
 /// One wheel's tire over the step: the contact, the load from the tire's
 /// radial stiffness and damping (its Magic Formula) at the wheel's spin,
-/// the slips at its effective rolling radius, the tire component stepped,
-/// its forces and moments applied at the contact point.
-fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, xfrc: &mut [f64], dt: f64) -> Result<Option<Contact>, StepError> {
+/// the slips at its effective rolling radius, the tire component stepped;
+/// its forces at the contact point and its moments, as a wrench.
+fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result<(Option<Contact>, Wrench), StepError> {
     let pose = s.wheel(w.wheel.link);
     let c = contact(&w.wheel.geometry, &pose, road);
     let p_gauge = w.tire.output().state.p_gauge;
@@ -434,7 +491,10 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, xfrc: &mut [f64], 
         Some(c) => {
             let u = MfInput { fz: 0.0, kappa: 0.0, alpha: 0.0, gamma: c.camber, vx: c.vx, pressure: p_gauge, omega: Some(c.spin) };
             let fz = mf.normal_load(&u, c.deflection, c.rate, w.forces.0, w.forces.1);
-            let re = mf.effective_radius(fz, p_gauge, c.spin);
+            // The Magic Formula's effective rolling radius, less what the
+            // crown's camber takes off the rolling radius.
+            let re = mf.effective_radius(fz, p_gauge, c.spin) - c.camber_radius_drop(w.wheel.geometry.crown_radius);
+            w.rolling_radius = re;
             (fz, WheelState { fz, vx: c.vx, slip_ratio: c.slip_ratio(re), slip_angle: c.slip_angle(), camber: c.camber, ..w.state })
         }
         None => (0.0, WheelState { fz: 0.0, ..w.state }),
@@ -442,15 +502,25 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, xfrc: &mut [f64], 
     w.state = state;
     let o = w.tire.step(&w.state, dt)?.mechanics;
     w.forces = (o.fx, o.fy);
-    if let (Some(c), true) = (&c, fz > 0.0) {
-        let f: Vec3 = std::array::from_fn(|i| o.fx * c.x[i] + o.fy * c.y[i] + fz * c.z[i]);
-        apply_force(xfrc, s, w.wheel.link.body, f, c.point);
-        let body = w.wheel.link.body;
-        for i in 0..3 {
-            xfrc[6 * body + 3 + i] += o.mx * c.x[i] + o.my * c.y[i] + o.mz * c.z[i];
+    let body = w.wheel.link.body;
+    let wrench = match (&c, fz > 0.0) {
+        (Some(c), true) => {
+            // Fz and Fy at the contact point; Fx at the slip point, raised
+            // from it in the wheel plane to the rolling radius: the point whose
+            // velocity is the longitudinal slip velocity vx - omega Re
+            // (Pacejka 2012, sec. 2.2), so that the work of Fx is the slip's.
+            let f: Vec3 = std::array::from_fn(|i| o.fy * c.y[i] + fz * c.z[i]);
+            let m: Vec3 = std::array::from_fn(|i| o.mx * c.x[i] + o.my * c.y[i] + o.mz * c.z[i]);
+            let depth: f64 = (0..3).map(|i| (c.point[i] - pose.centre[i]) * c.radial[i]).sum();
+            let slip_point: Vec3 = std::array::from_fn(|i| c.point[i] - (depth - w.rolling_radius) * c.radial[i]);
+            let fx: Vec3 = std::array::from_fn(|i| o.fx * c.x[i]);
+            let at_slip = Wrench::at_point(s, body, fx, slip_point);
+            let w = Wrench::at_point(s, body, f, c.point).with_couple(m);
+            Wrench { force: std::array::from_fn(|i| w.force[i] + at_slip.force[i]), torque: std::array::from_fn(|i| w.torque[i] + at_slip.torque[i]), body }
         }
-    }
-    Ok(c)
+        _ => Wrench { body, ..Default::default() },
+    };
+    Ok((c, wrench))
 }
 
 fn norm(a: Vec3) -> f64 {

@@ -106,6 +106,8 @@ pub struct Contact {
     pub rate: f64,
     /// Velocity of the wheel's material point at the contact along x and y, m/s.
     pub sliding: [f64; 2],
+    /// Unit vector in the wheel plane from the axle towards the road (`e`).
+    pub radial: Vec3,
 }
 
 /// The speed below which the slip ratio's denominator is held (a standing
@@ -113,6 +115,13 @@ pub struct Contact {
 pub const SLIP_SPEED_FLOOR: f64 = 0.5;
 
 impl Contact {
+    /// How much shorter than upright the crown's rolling radius is at this
+    /// camber: the contact lies at `R0 - rho + rho cos(gamma)` from the axle
+    /// in the wheel plane, m.
+    pub fn camber_radius_drop(&self, crown_radius: f64) -> f64 {
+        crown_radius * (1.0 - self.camber.cos())
+    }
+
     /// Slip angle, rad: `atan(vy / |vx|)` (0 for a contact that does not move).
     pub fn slip_angle(&self) -> f64 {
         if self.vx == 0.0 && self.vy == 0.0 { 0.0 } else { self.vy.atan2(self.vx.abs()) }
@@ -156,6 +165,7 @@ pub fn contact(g: &Geometry, w: &WheelPose, road: &Road) -> Option<Contact> {
         spin: w.spin,
         rate: -dot(v_point, n),
         sliding: [dot(v_material, x), dot(v_material, y)],
+        radial: e,
     })
 }
 

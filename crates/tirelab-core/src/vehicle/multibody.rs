@@ -71,17 +71,49 @@ impl BodyStates<'_> {
     }
 }
 
+/// A force and torque on a body, at its centre of mass (what
+/// `xfrc_applied` holds), world frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Wrench {
+    pub body: usize,
+    pub force: Vec3,
+    pub torque: Vec3,
+}
+
+impl Wrench {
+    /// A force applied at `point` on `body`: the force and its moment about the centre of mass.
+    pub fn at_point(states: &BodyStates, body: usize, force: Vec3, point: Vec3) -> Self {
+        let c = states.centre_of_mass(body);
+        let r = [point[0] - c[0], point[1] - c[1], point[2] - c[2]];
+        let torque = [r[1] * force[2] - r[2] * force[1], r[2] * force[0] - r[0] * force[2], r[0] * force[1] - r[1] * force[0]];
+        Self { body, force, torque }
+    }
+
+    /// The same with a couple `moment` added, N m.
+    pub fn with_couple(self, moment: Vec3) -> Self {
+        Self { torque: std::array::from_fn(|i| self.torque[i] + moment[i]), ..self }
+    }
+
+    pub fn add_to(&self, xfrc_applied: &mut [f64]) {
+        let row = &mut xfrc_applied[6 * self.body..6 * self.body + 6];
+        for i in 0..3 {
+            row[i] += self.force[i];
+            row[3 + i] += self.torque[i];
+        }
+    }
+
+    /// Its power on the body at the state, W.
+    pub fn power(&self, states: &BodyStates) -> f64 {
+        let v = states.point_velocity(self.body, states.centre_of_mass(self.body));
+        let w = states.angular_velocity(self.body);
+        (0..3).map(|i| self.force[i] * v[i] + self.torque[i] * w[i]).sum()
+    }
+}
+
 /// Adds a force applied at `point` on `body` to `xfrc_applied`, as the
 /// force and its moment about the body's centre of mass.
 pub fn apply_force(xfrc_applied: &mut [f64], states: &BodyStates, body: usize, force: Vec3, point: Vec3) {
-    let c = states.centre_of_mass(body);
-    let r = [point[0] - c[0], point[1] - c[1], point[2] - c[2]];
-    let torque = [r[1] * force[2] - r[2] * force[1], r[2] * force[0] - r[0] * force[2], r[0] * force[1] - r[1] * force[0]];
-    let row = &mut xfrc_applied[6 * body..6 * body + 6];
-    for i in 0..3 {
-        row[i] += force[i];
-        row[3 + i] += torque[i];
-    }
+    Wrench::at_point(states, body, force, point).add_to(xfrc_applied);
 }
 
 #[cfg(test)]
