@@ -80,8 +80,9 @@ def speed_profile(kappa: np.ndarray, top_speed: float, lateral: float, accelerat
 
 #: The paper's two lines through the slalom differ in the radius with which
 #: the rider approaches the cones (path A tighter, B wider): here the radius
-#: of the arc around each cone and the clearance at its apex, m.
-LINES = {"tight": (7.0, 0.5), "wide": (12.0, 1.5)}
+#: of the arc around each cone and the clearance at its apex, m (the same
+#: clearance for both: the lines differ in radius only).
+LINES = {"tight": (8.0, 1.5), "wide": (16.0, 1.5)}
 
 
 def slalom(*, line: str = "tight", speed: Quantity = "14 m/s", cone_spacing: Quantity = "18 m", cones: int = 10,

@@ -73,7 +73,7 @@ def _spring(name: str, kind: str, axis, spring) -> str:
             f'springref="{ref:.17g}" damping="{damping:.17g}" range="{low:.17g} {high:.17g}"/>')
 
 
-def mjcf(bike: Bike, *, timestep: float, integrator: str = "implicitfast", energy: bool = False) -> str:
+def mjcf(bike: Bike, *, timestep: float, integrator: str = "Euler", energy: bool = False) -> str:
     """The MJCF text of the bike's model (`energy`: MuJoCo computes the
     kinetic and potential energy, springs included, in `data.energy`)."""
     sv, bodies = bike.side_view, bike.bodies()
@@ -129,7 +129,7 @@ class Multibody:
     velocity in the world frame, angular in the rear frame's)."""
 
     def __init__(self, bike: Bike, *, contact: core.RigidRolling | None = None, timestep: float = 1e-3,
-                 integrator: str = "implicitfast", energy: bool = False):
+                 integrator: str = "Euler", energy: bool = False):
         import mujoco
 
         self.mujoco = mujoco
