@@ -18,7 +18,7 @@ def tirelab(*args, cwd=None):
 
 def test_help_everywhere():
     for cmd in ([], ["thermal"], ["telemetry", "slalom"], ["telemetry", "corner"], ["telemetry", "straight"],
-                ["tires", "list"], ["tires", "show"], ["demo"], ["mechanics", "curves"], ["mechanics", "run"]):
+                ["tires", "list"], ["tires", "show"], ["demo"], ["mechanics", "curves"], ["mechanics", "run"], ["ride"]):
         r = tirelab(*cmd, "--help")
         assert r.returncode == 0 and "Usage" in r.stdout, cmd
 
@@ -125,16 +125,28 @@ def test_a_killed_write_is_cleaned_by_the_next(tmp_path, slalom_5s):
 
 
 def test_demo(tmp_path):
-    r = tirelab("demo", "--out", tmp_path / "demo", "--duration", "10 s")
+    """The demo rides the Pre-Moto3 through the slalom on both lines (a short one here)."""
+    r = tirelab("demo", "--out", tmp_path / "demo", "--cones", "3")
     assert r.returncode == 0, r.stderr
-    for wheel in ("front", "rear"):
-        assert (tmp_path / "demo" / wheel / "temperatures.png").exists()
+    for line in ("tight", "wide"):
+        for name in ("vehicle.csv", "front.csv", "rear.csv", "ride.png", "summary.json"):
+            assert (tmp_path / "demo" / f"slalom_{line}" / name).exists()
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
-    assert set(summary) == {"front", "rear", "front coupled", "rear coupled"} and summary["rear"]["tire"] == "rear_180_55_ZR17"
-    assert summary["rear coupled"]["mechanics"]["peak_abs_Fy[N]"] > 100
-    assert (tmp_path / "demo" / "rear_curves.png").exists() and (tmp_path / "demo" / "rear_coupled" / "channels.csv").exists()
-    assert "tread core against the compound window" in r.stdout
+    assert set(summary) == {"pre_moto3 slalom tight", "pre_moto3 slalom wide"}
+    assert all(s["crashed"] is None and s["rear"]["mean_abs_Fy[N]"] > 10 for s in summary.values())
+    assert "rides: rear and front tires" in r.stdout
 
+
+def test_ride_command_and_its_bad_options(tmp_path):
+    r = tirelab("ride", "pre_moto3", "--maneuver", "straight", "--length", "60 m", "--speed", "12 m/s",
+                "--out", tmp_path / "ride")
+    assert r.returncode == 0, r.stderr
+    head = (tmp_path / "ride" / "vehicle.csv").read_text().splitlines()[0]
+    assert head.startswith("t[s],x[m],y[m],heading[deg],speed[m/s]")
+    r = tirelab("ride", "pre_moto3", "--maneuver", "steady-turn", "--radius", "20", "--out", tmp_path / "x")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--radius" in r.stderr
+    r = tirelab("ride", "moto4", "--out", tmp_path / "x")
+    assert r.returncode == 2 and "unknown bike 'moto4'" in r.stderr
 
 def test_mechanics_curves_and_run(tmp_path):
     r = tirelab("mechanics", "curves", "--tire", "front_120_70_ZR17", "--cambers", "0 deg,40 deg", "--loads", "400 N,700 N",

@@ -283,34 +283,111 @@ def mechanics_run(
     out.print(f"results in {out_dir}/")
 
 
+class RideManeuver(str, Enum):
+    slalom = "slalom"
+    steady_turn = "steady-turn"
+    straight = "straight"
+    lane_change = "lane-change"
+
+
+class Line(str, Enum):
+    tight = "tight"
+    wide = "wide"
+
+
+def _ride_maneuver(kind: RideManeuver, line: Line, speed: str, cones: int, spacing: str, radius: str,
+                   duration: str, length: str, final_speed: Optional[str]):
+    from .vehicle import maneuvers as mv
+
+    if kind is RideManeuver.slalom:
+        return mv.slalom(line=line.value, speed=_checked(speed, "m/s", "--speed", True), cones=cones,
+                         cone_spacing=_checked(spacing, "m", "--spacing", True))
+    if kind is RideManeuver.steady_turn:
+        return mv.steady_turn(radius=_checked(radius, "m", "--radius", True), speed=_checked(speed, "m/s", "--speed", True),
+                              duration=_checked(duration, "s", "--duration", True))
+    if kind is RideManeuver.straight:
+        return mv.straight(length=_checked(length, "m", "--length", True), speed=_checked(speed, "m/s", "--speed", True),
+                           final_speed=None if final_speed is None else _checked(final_speed, "m/s", "--final-speed", True))
+    return mv.lane_change(speed=_checked(speed, "m/s", "--speed", True))
+
+
+def _ride_with_progress(bike, maneuver, **kw):
+    from rich.progress import Progress
+
+    from .vehicle import ride
+
+    if not sys.stderr.isatty():
+        return ride(bike, maneuver, **kw)
+    with Progress(console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task(f"riding {maneuver.name}", total=1.0)
+        result = ride(bike, maneuver, progress=lambda t, total: bar.update(task, completed=min(t / total, 1.0)), **kw)
+    return result
+
+
+def _print_ride(summaries: dict[str, dict]) -> None:
+    table = Table(title="rides: rear and front tires")
+    for col in ("ride", "t [s]", "mean speed [m/s]", "peak roll [deg]", "rear |Fx| [N]", "rear |Fy| [N]",
+                "rear core [degC]", "front core [degC]", "real time x", "crashed"):
+        table.add_column(col, justify="right")
+    for name, s in summaries.items():
+        table.add_row(name, f"{s['duration[s]']:.1f}", f"{s['mean_speed[m/s]']:.2f}", f"{s['peak_abs_roll[deg]']:.1f}",
+                      f"{s['rear']['mean_abs_Fx[N]']:.0f}", f"{s['rear']['mean_abs_Fy[N]']:.0f}",
+                      f"{s['rear']['final_T_tread_core[degC]']:.2f}", f"{s['front']['final_T_tread_core[degC]']:.2f}",
+                      f"{s['realtime_factor[-]']:.0f}", s["crashed"] or "-")
+    out.print(table)
+
+
+@app.command("ride")
+def ride_command(
+    bike: str = typer.Argument(..., help="shipped bike name or bike YAML file"),
+    maneuver: RideManeuver = typer.Option(RideManeuver.slalom, help="what the rider rides"),
+    line: Line = typer.Option(Line.tight, help="slalom line: tight (path A) or wide (path B)"),
+    speed: str = typer.Option("14 m/s", help="target (top) speed"),
+    cones: int = typer.Option(10, help="slalom cones"),
+    spacing: str = typer.Option("18 m", help="slalom cone spacing"),
+    radius: str = typer.Option("40 m", help="steady turn radius"),
+    duration: str = typer.Option("20 s", help="steady turn duration"),
+    length: str = typer.Option("200 m", help="straight length"),
+    final_speed: Optional[str] = typer.Option(None, help="straight: speed to reach"),
+    t_air: str = typer.Option("25 degC", help="air temperature"),
+    t_track: str = typer.Option("35 degC", help="track temperature"),
+    dt: str = typer.Option("1 ms", help="multibody step"),
+    out_dir: Path = typer.Option(Path("ride-out"), "--out", help="folder for the results"),
+):
+    """Ride BIKE through a maneuver (multibody bike, virtual rider, both tires coupled) and write
+    vehicle.csv, front.csv, rear.csv, summary.json and ride.png."""
+    from .vehicle import Bike
+
+    _out_folder(out_dir)
+    m = _ride_maneuver(maneuver, line, speed, cones, spacing, radius, duration, length, final_speed)
+    with _options(dt="--dt", t_air="--t-air", t_track="--t-track"):
+        result = _ride_with_progress(Bike.load(bike), m, dt=_checked(dt, "s", "--dt", True),
+                                     t_air=_checked(t_air, "K", "--t-air", True),
+                                     t_track=_checked(t_track, "K", "--t-track", True))
+    result.write(out_dir)
+    _print_ride({f"{bike} {m.name}": result.summary()})
+    out.print(f"results in {out_dir}/")
+
+
 @app.command()
 def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder for the demo results"),
-         duration: str = typer.Option("120 s", help="slalom duration")):
-    """Generate a slalom, run the front and rear tires (16 ribs) with the thermal model on the telemetry and
-    with the Magic Formula coupled both ways on its kinematics; write results, curves and figures, print the summary."""
-    from . import plots
-    from .coupled import simulate_tire
+         cones: int = typer.Option(30, help="slalom cones (18 m apart)")):
+    """Ride the source paper's Pre-Moto3 through its slalom on both lines (tight, path A; wide, path B),
+    both tires coupled with 16 ribs; write each ride (vehicle, both tires, figure) and print the summary."""
+    from .vehicle import Bike
+    from .vehicle import maneuvers as mv
 
-    seconds = _quantity(duration, "s", "--duration", positive=True)
     _out_folder(out_dir)
-    runs = maneuvers.slalom(duration=seconds, line="tight")
+    bike = Bike.load("pre_moto3")
     summaries = {}
-    for wheel, tire_name in (("front", "front_120_70_ZR17"), ("rear", "rear_180_55_ZR17")):
-        tire = Tire.load(tire_name)
-        tel_path = out_dir / f"slalom_{wheel}.csv"
-        runs[wheel].write(tel_path)
-        result = simulate_thermal(tire, Telemetry.read(tel_path), ribs=16, progress=sys.stderr.isatty())
-        result.write(out_dir / wheel)
-        summaries[wheel] = result.summary()
-        coupled = simulate_tire(tire, Telemetry.read(tel_path, kinematics=True), mechanics="mf", coupled=True, ribs=16)
-        coupled.write(out_dir / f"{wheel}_coupled")
-        summaries[f"{wheel} coupled"] = coupled.summary()
-        mf, pressure = _magic_formula(tire_name)
-        plots.mechanics_curves(mf.curves(cambers=[0.0, 0.5, 0.9], pressure=pressure), f"{tire_name}.tir",
-                               path=out_dir / f"{wheel}_curves.png")
+    for line in ("tight", "wide"):
+        result = _ride_with_progress(bike, mv.slalom(line=line, cones=cones))
+        result.write(out_dir / f"slalom_{line}")
+        summaries[f"pre_moto3 slalom {line}"] = result.summary()
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
-    _print_summary(summaries)
-    out.print(f"demo results and figures in {out_dir}/ (front/, rear/, *_coupled/, *_curves.png, summary.json)")
+    _print_ride(summaries)
+    out.print(f"demo results and figures in {out_dir}/ (slalom_tight/, slalom_wide/: vehicle.csv, front.csv, "
+              "rear.csv, ride.png; summary.json)")
 
 
 def _version(value: bool) -> None:

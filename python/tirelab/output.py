@@ -49,10 +49,15 @@ def file_channels(result) -> pd.DataFrame:
 
 def write(result, folder: str | Path, figures: bool = True) -> Path:
     """channels.csv, channels.parquet, field.nc, energy_balance.csv,
-    summary.json and figures into `folder`: written to a temporary folder
-    inside it, then moved in, so that nothing is half written. Leftovers of a
-    write that was killed (`.tmp-*` folders) are removed first; a folder
-    made for a write that fails is removed again."""
+    summary.json and figures into `folder`, all in place or none (`in_place`)."""
+    return in_place(folder, lambda tmp: _write_files(result, tmp, figures))
+
+
+def in_place(folder: str | Path, fill) -> Path:
+    """Runs `fill(tmp)` on a temporary folder inside `folder`, then moves
+    its files in, so that nothing is half written. Leftovers of a write that
+    was killed (`.tmp-*` folders) are removed first; a folder made for a
+    write that fails is removed again."""
     folder = Path(folder)
     made = not folder.exists()
     try:
@@ -65,7 +70,7 @@ def write(result, folder: str | Path, figures: bool = True) -> Path:
         raise OutputError(f"{folder}: cannot write results there ({e.strerror or e})") from None
     done = False
     try:
-        _write_files(result, tmp, figures)
+        fill(tmp)
         for f in tmp.iterdir():
             os.replace(f, folder / f.name)
         done = True

@@ -1,4 +1,4 @@
-"""Figures of a thermal result (matplotlib, imported only when plotting)."""
+"""Figures of thermal results and rides (matplotlib, imported only when plotting)."""
 
 from __future__ import annotations
 
@@ -89,3 +89,40 @@ def mechanics_curves(curves, title: str, path=None):
         fig.savefig(path, dpi=110)
         plt.close(fig)
     return fig
+
+
+def ride(result, path=None):
+    """A ride on one page: the path with its cones, roll and speed, both
+    tires' forces, both tires' tread layers with their compound windows."""
+    v = result.vehicle
+    fig, axes = plt.subplots(2, 2, figsize=(13, 8))
+    ax = axes[0, 0]
+    ax.plot(result.maneuver.x, result.maneuver.y, color="0.7", lw=3, label="line asked for")
+    ax.plot(v["x"], v["y"], color="tab:blue", lw=1, label="ridden")
+    if len(result.maneuver.cones):
+        ax.plot(result.maneuver.cones[:, 0], result.maneuver.cones[:, 1], "k^", ms=4, label="cones")
+    ax.set(title=f"{result.bike.name}: {result.maneuver.name}", xlabel="x [m]", ylabel="y [m]")
+    ax.legend(fontsize=7)
+    ax = axes[0, 1]
+    ax.plot(v.index, np.degrees(v["roll"]), label="roll [deg]")
+    ax.plot(v.index, v["speed"] * 3.6, label="speed [km/h]")
+    ax.set(title="roll and speed" + (f" ({result.crashed})" if result.crashed else ""), xlabel="t [s]")
+    ax.legend(fontsize=7)
+    ax = axes[1, 0]
+    for end, ls in (("front", "-"), ("rear", "--")):
+        f = getattr(result, end).forces
+        for c, color in (("Fx", "tab:red"), ("Fy", "tab:blue")):
+            ax.plot(f.index, f[c], ls, color=color, lw=0.7, label=f"{c} {end}")
+    ax.set(title="tire forces", xlabel="t [s]", ylabel="N")
+    ax.legend(fontsize=7)
+    ax = axes[1, 1]
+    for end, ls in (("front", "-"), ("rear", "--")):
+        f = getattr(result, end).forces
+        w = result.bike.tires[end].spec.window
+        ax.axhspan(w.lower - 273.15, w.upper - 273.15, color="tab:green", alpha=0.06)
+        for c, color in zip(("T_tread_surface", "T_tread_core", "T_tread_base"), ("C0", "C1", "C2")):
+            ax.plot(f.index, f[c] - 273.15, ls, color=color, label=f"{c[2:]} {end}")
+    ax.set(title="tread layers (bands: the compound windows)", xlabel="t [s]", ylabel="degC")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _finish(fig, path)

@@ -108,6 +108,70 @@ class RideResult:
         return out
 
 
+    def plot(self, path=None):
+        """The path with its cones, roll and speed, both tires' forces and
+        tread layers with the compound windows (`tirelab.plots.ride`)."""
+        from .. import plots
+
+        return plots.ride(self, path)
+
+    def files(self) -> dict[str, pd.DataFrame]:
+        """The channels as written: each column's unit in its name (SI but
+        angles in deg, temperatures in degC, pressures in bar)."""
+        def labelled(df: pd.DataFrame) -> pd.DataFrame:
+            out = {"t[s]": df.index.to_numpy()}
+            for c in df.columns:
+                unit, scale, offset = _FILE_UNITS.get(c, _unit_of(c))
+                out[f"{c}[{unit}]"] = df[c].to_numpy() * scale + offset
+            return pd.DataFrame(out)
+
+        return {"vehicle": labelled(self.vehicle), "front": labelled(self.front.table), "rear": labelled(self.rear.table)}
+
+    def write(self, folder, figures: bool = True):
+        """vehicle.csv, front.csv, rear.csv, summary.json and ride.png into
+        `folder`, all in place or none."""
+        import json
+
+        from ..output import in_place
+
+        def fill(tmp):
+            for name, df in self.files().items():
+                df.to_csv(tmp / f"{name}.csv", index=False, float_format="%.6g")
+            (tmp / "summary.json").write_text(json.dumps(self.summary(), indent=2))
+            if figures:
+                self.plot(path=tmp / "ride.png")
+
+        return in_place(folder, fill)
+
+
+#: File units of the channels: (unit, scale, offset) from SI.
+_DEG = ("deg", 180 / math.pi, 0.0)
+_FILE_UNITS = {
+    "heading": _DEG, "roll": _DEG, "target_roll": _DEG, "steer": _DEG, "swingarm_angle": _DEG, "camber": _DEG,
+    "slip_angle": _DEG, "alpha_contact": _DEG, "roll_rate": ("deg/s", 180 / math.pi, 0.0),
+    "yaw_rate": ("deg/s", 180 / math.pi, 0.0), "steer_rate": ("deg/s", 180 / math.pi, 0.0),
+    "p_gauge": ("bar", 1e-5, 0.0), "patch_area": ("cm^2", 1e4, 0.0), "real_contact_area": ("cm^2", 1e4, 0.0),
+    "patch_length": ("mm", 1e3, 0.0), "patch_width": ("mm", 1e3, 0.0), "fork_travel": ("mm", 1e3, 0.0),
+    "rear_travel": ("mm", 1e3, 0.0),
+}
+
+
+def _unit_of(column: str) -> tuple[str, float, float]:
+    if column.startswith("T_"):
+        return ("degC", 1.0, -273.15)
+    si = {"Fz": "N", "Fx": "N", "Fy": "N", "Mz": "N*m", "Mx": "N*m", "My": "N*m", "omega": "rad/s", "Re": "m",
+          "vx": "m/s", "speed": "m/s", "target_speed": "m/s", "friction_power": "W", "hysteresis_power": "W",
+          "steer_torque": "N*m", "drive_torque": "N*m", "brake_torque_front": "N*m", "brake_torque_rear": "N*m",
+          "ax": "m/s^2", "ay": "m/s^2"}
+    if column in si:
+        return (si[column], 1.0, 0.0)
+    if column.startswith(("v", )):
+        return ("m/s", 1.0, 0.0)
+    if column in ("x", "y", "lateral_error", "station") or column.startswith("com_"):
+        return ("m", 1.0, 0.0)
+    return ("-", 1.0, 0.0)
+
+
 def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:
     base = DEFAULT_GAINS.model_dump()
     for key, value in (gains or {}).items():
@@ -226,6 +290,10 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     vehicle_raw, front_raw, rear_raw = stepper.records()
     vehicle = pd.DataFrame(vehicle_raw.reshape(-1, len(VEHICLE_CHANNELS)), columns=list(VEHICLE_CHANNELS)).set_index("t")
     _accelerations(vehicle)
+    # Strokes from full extension: the fork's along its axis, the rear wheel's (small swingarm angles).
+    sus, sv = bike.spec.suspension, bike.side_view
+    vehicle["fork_travel"] += sus.front.reference_stroke
+    vehicle["rear_travel"] = vehicle["swingarm_angle"] * float(sv.pivot[0] - sv.rear_axle[0]) + sus.rear.reference_stroke
     tires = [RideTire(pd.DataFrame(raw.reshape(-1, len(TIRE_CHANNELS)), columns=list(TIRE_CHANNELS),
                                    index=vehicle.index)) for raw in (front_raw, rear_raw)]
     dissipated = {e: stepper.dissipated_energy(e) for e in ("front", "rear")}
