@@ -365,6 +365,10 @@ class BikeConfig(CoreModel):
     steer_qpos: int
     fork_qpos: int
     swingarm_qpos: int
+    fork_dof: int
+    swingarm_dof: int
+    fork_damping: float
+    swingarm_damping: float
     drive: DriveConfig
     brakes: BrakesConfig
     aero: AeroConfig

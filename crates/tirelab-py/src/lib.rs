@@ -825,6 +825,13 @@ impl BikeStepper {
         Ok(d)
     }
 
+    /// Wall time spent in the core's step so far: (rider, tires with their
+    /// thermal steps, the rest), s.
+    fn timing(&self) -> (f64, f64, f64) {
+        let [a, b, c] = self.bike.timing();
+        (a, b, c)
+    }
+
     /// The rider's preview has reached the path's end: the maneuver is over.
     #[getter]
     fn finished(&self) -> bool {

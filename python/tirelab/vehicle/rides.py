@@ -193,6 +193,8 @@ def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGain
         rear_frame_body=m.body("rear_frame").id,
         steer_dof=mb.dof["steer"], steer_qpos=mb.qpos["steer"],
         fork_qpos=mb.qpos["fork"], swingarm_qpos=mb.qpos["swingarm"],
+        fork_dof=mb.dof["fork"], swingarm_dof=mb.dof["swingarm"],
+        fork_damping=float(m.dof_damping[mb.dof["fork"]]), swingarm_damping=float(m.dof_damping[mb.dof["swingarm"]]),
         drive=core.DriveConfig(gearbox_sprocket_centre=[d.gearbox_sprocket_centre[0], 0.0, d.gearbox_sprocket_centre[1]],
                                gearbox_sprocket_radius=d.gearbox_sprocket_radius,
                                rear_sprocket_radius=d.rear_sprocket_radius, max_wheel_torque=d.max_wheel_torque),

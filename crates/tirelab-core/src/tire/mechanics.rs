@@ -102,13 +102,14 @@ enum Model {
 
 /// The power the Magic Formula's forces dissipate in the patch, W: the
 /// work the wheel loses to them, `-(Fx Vsx + Fy Vsy + Mz omega sin(gamma))`
-/// with the contact slip velocities `Vsx = -kappa' |vx|`, `Vsy = tan(alpha')
-/// |vx|` and the spin of a cambered wheel about the road normal, `omega
-/// sin(gamma)` (its turn slip, against which the aligning moment works),
-/// never negative. The source's eq. 8 (`|Fx kappa' vx| + |Fy tan(alpha')
-/// vx|`) is this without camber, where each force opposes its slip; with
-/// camber the camber thrust is not dissipative and the aligning moment is
-/// (docs/physics.md, section 11).
+/// with the slip velocities of the contact, `Vsx = -kappa' |vx|`, `Vsy =
+/// tan(alpha') |vx|` (the patch slides at the relaxed slips; the carcass
+/// stores the difference), and the spin of a cambered wheel about the road
+/// normal, `omega sin(gamma)` (its turn slip, against which the aligning
+/// moment works), never negative. The source's eq. 8 (`|Fx kappa' vx| + |Fy
+/// tan(alpha') vx|`) is this without camber, where each force opposes its
+/// slip; with camber the camber thrust is not dissipative and the aligning
+/// moment is (docs/physics.md, section 11).
 fn sliding_power(o: &MfOutput, kappa: f64, alpha: f64, v: f64, camber: f64) -> f64 {
     (o.fx * kappa * v - o.fy * alpha.tan() * v - o.mz * o.omega * camber.sin()).max(0.0)
 }

@@ -59,6 +59,11 @@ pub struct BikeConfig {
     /// qpos addresses of the fork slide and the swingarm hinge.
     pub fork_qpos: usize,
     pub swingarm_qpos: usize,
+    /// Their degrees of freedom and damping (N s/m, N m s/rad), for the work ledger.
+    pub fork_dof: usize,
+    pub swingarm_dof: usize,
+    pub fork_damping: f64,
+    pub swingarm_damping: f64,
     pub drive: DriveConfig,
     pub brakes: BrakesConfig,
     pub aero: AeroConfig,
@@ -112,19 +117,28 @@ named_record! {
 const N_WHEEL: usize = WheelState::NAMES.len();
 const N_TIRE: usize = TireOutput::NAMES.len();
 
-/// Where the work done on the bike is booked (`BikeModel::work`).
-pub const WORK_NAMES: [&str; 8] = ["tire_front", "tire_rear", "drive_wheel", "drive_frame", "aero", "steering", "brake_front", "brake_rear"];
-const N_WRENCH: usize = 5;
+/// Where the work done on the bike is booked (`BikeModel::work`): each
+/// tire's slip forces (Fx at the slip point, Fy, and Mz), its normal force
+/// and its other moments (Mx, My); the chain on the wheel and on the frame;
+/// aero; the rider's steering; the brakes; the suspension dampers.
+pub const WORK_NAMES: [&str; 14] = [
+    "tire_front_slip", "tire_front_normal", "tire_front_moments", "tire_rear_slip", "tire_rear_normal", "tire_rear_moments",
+    "drive_wheel", "drive_frame", "aero", "steering", "brake_front", "brake_rear", "suspension_front", "suspension_rear",
+];
+const N_WRENCH: usize = 9;
+const N_TORQUE: usize = 3;
 const N_SOURCES: usize = WORK_NAMES.len();
 
 /// The work of each applied force over the ride, by the trapezoidal rule
 /// on its power at the start and at the end of each step (the force held
-/// over the step), J.
+/// over the step; a damper's power at each state), J.
 #[derive(Debug, Clone, Default)]
 struct Ledger {
     wrenches: [Wrench; N_WRENCH],
     /// Degree of freedom and generalized force of the steering and brake torques.
-    torques: [(usize, f64); N_SOURCES - N_WRENCH],
+    torques: [(usize, f64); N_TORQUE],
+    /// Degree of freedom and damping of the suspension's joints.
+    dampers: [(usize, f64); 2],
     power_at_start: [f64; N_SOURCES],
     dt: f64,
     work: [f64; N_SOURCES],
@@ -132,7 +146,17 @@ struct Ledger {
 
 impl Ledger {
     fn powers(&self, s: &BodyStates) -> [f64; N_SOURCES] {
-        std::array::from_fn(|i| if i < N_WRENCH { self.wrenches[i].power(s) } else { let (d, q) = self.torques[i - N_WRENCH]; q * s.qvel[d] })
+        std::array::from_fn(|i| {
+            if i < N_WRENCH {
+                self.wrenches[i].power(s)
+            } else if i < N_WRENCH + N_TORQUE {
+                let (d, q) = self.torques[i - N_WRENCH];
+                q * s.qvel[d]
+            } else {
+                let (d, c) = self.dampers[i - N_WRENCH - N_TORQUE];
+                -c * s.qvel[d] * s.qvel[d]
+            }
+        })
     }
 
     /// Closes the last step at the state it ended in.
@@ -194,6 +218,10 @@ pub struct BikeModel {
     /// The rear frame's pitch at the last step, rad (nose up positive).
     pitch: f64,
     ledger: Ledger,
+    /// Wall time spent in the rider, in the tires (contact, load, slips,
+    /// the coupled components with their thermal steps) and in the rest
+    /// (drive, brakes, aero, the ledger, recording), s.
+    timing: [f64; 3],
     /// Recorded rows: vehicle, then front and rear wheel state and tire output.
     pub vehicle: Vec<f64>,
     pub tires: [Vec<f64>; 2],
@@ -250,7 +278,8 @@ impl BikeModel {
             drive_torque: 0.0,
             crash: None,
             pitch: 0.0,
-            ledger: Ledger::default(),
+            ledger: Ledger { dampers: [(cfg.fork_dof, cfg.fork_damping), (cfg.swingarm_dof, cfg.swingarm_damping)], ..Ledger::default() },
+            timing: [0.0; 3],
             vehicle: Vec::new(),
             tires: [Vec::new(), Vec::new()],
             cfg,
@@ -267,6 +296,11 @@ impl BikeModel {
 
     pub fn tire(&self, rear: bool) -> &TireComponent {
         if rear { &self.rear.tire } else { &self.front.tire }
+    }
+
+    /// Wall time spent so far in the rider, the tires and the rest, s.
+    pub fn timing(&self) -> [f64; 3] {
+        self.timing
     }
 
     /// The work of each applied force so far (WORK_NAMES), J.
@@ -317,10 +351,12 @@ impl BikeModel {
         if self.crash.is_some() {
             return Ok(self.crash.as_ref());
         }
+        let start = std::time::Instant::now();
         self.ledger.close(s);
         let (sensed, pitch) = self.sensed(s);
         self.pitch = pitch;
         self.commands = self.rider.command(&sensed, dt);
+        let rider_done = std::time::Instant::now();
         let frame = self.cfg.rear_frame_body;
         for body in [frame, self.front.wheel.link.body, self.rear.wheel.link.body] {
             xfrc_applied[6 * body..6 * body + 6].fill(0.0);
@@ -339,15 +375,16 @@ impl BikeModel {
         let mut contacts = [None, None];
         let mut brakes = [(0, 0.0); 2];
         for (i, w) in [&mut self.front, &mut self.rear].into_iter().enumerate() {
-            let (c, wrench) = step_tire(w, s, &self.road, dt)?;
+            let (c, wrenches) = step_tire(w, s, &self.road, dt)?;
             contacts[i] = c;
-            self.ledger.wrenches[i] = wrench;
+            self.ledger.wrenches[3 * i..3 * i + 3].copy_from_slice(&wrenches);
             let dof = w.wheel.link.spin_dof;
             brakes[i] = (dof, -w.brake * s.qvel[dof].clamp(-1.0, 1.0));
         }
+        let tires_done = std::time::Instant::now();
         let [wheel, frame] = self.drive(s);
         let aero = self.aero(s);
-        self.ledger.wrenches[2..].copy_from_slice(&[wheel, frame, aero]);
+        self.ledger.wrenches[6..].copy_from_slice(&[wheel, frame, aero]);
         self.ledger.torques = [(self.cfg.steer_dof, self.commands.steer_torque), brakes[0], brakes[1]];
         for w in &self.ledger.wrenches {
             w.add_to(xfrc_applied);
@@ -362,6 +399,10 @@ impl BikeModel {
             self.next_record += self.cfg.record_interval;
         }
         self.check_crash(&sensed, &contacts);
+        let end = std::time::Instant::now();
+        self.timing[0] += (rider_done - start).as_secs_f64();
+        self.timing[1] += (tires_done - rider_done).as_secs_f64();
+        self.timing[2] += (end - tires_done).as_secs_f64();
         Ok(self.crash.as_ref())
     }
 
@@ -479,8 +520,8 @@ impl BikeModel {
 /// One wheel's tire over the step: the contact, the load from the tire's
 /// radial stiffness and damping (its Magic Formula) at the wheel's spin,
 /// the slips at its effective rolling radius, the tire component stepped;
-/// its forces at the contact point and its moments, as a wrench.
-fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result<(Option<Contact>, Wrench), StepError> {
+/// its slip forces, its normal force and its other moments, as wrenches.
+fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result<(Option<Contact>, [Wrench; 3]), StepError> {
     let pose = s.wheel(w.wheel.link);
     let c = contact(&w.wheel.geometry, &pose, road);
     let p_gauge = w.tire.output().state.p_gauge;
@@ -503,24 +544,24 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result
     let o = w.tire.step(&w.state, dt)?.mechanics;
     w.forces = (o.fx, o.fy);
     let body = w.wheel.link.body;
-    let wrench = match (&c, fz > 0.0) {
+    let none = Wrench { body, ..Default::default() };
+    let wrenches = match (&c, fz > 0.0) {
         (Some(c), true) => {
             // Fz and Fy at the contact point; Fx at the slip point, raised
             // from it in the wheel plane to the rolling radius: the point whose
             // velocity is the longitudinal slip velocity vx - omega Re
             // (Pacejka 2012, sec. 2.2), so that the work of Fx is the slip's.
-            let f: Vec3 = std::array::from_fn(|i| o.fy * c.y[i] + fz * c.z[i]);
-            let m: Vec3 = std::array::from_fn(|i| o.mx * c.x[i] + o.my * c.y[i] + o.mz * c.z[i]);
             let depth: f64 = (0..3).map(|i| (c.point[i] - pose.centre[i]) * c.radial[i]).sum();
             let slip_point: Vec3 = std::array::from_fn(|i| c.point[i] - (depth - w.rolling_radius) * c.radial[i]);
-            let fx: Vec3 = std::array::from_fn(|i| o.fx * c.x[i]);
-            let at_slip = Wrench::at_point(s, body, fx, slip_point);
-            let w = Wrench::at_point(s, body, f, c.point).with_couple(m);
-            Wrench { force: std::array::from_fn(|i| w.force[i] + at_slip.force[i]), torque: std::array::from_fn(|i| w.torque[i] + at_slip.torque[i]), body }
+            let fx = Wrench::at_point(s, body, std::array::from_fn(|i| o.fx * c.x[i]), slip_point);
+            let fy = Wrench::at_point(s, body, std::array::from_fn(|i| o.fy * c.y[i]), c.point).with_couple(std::array::from_fn(|i| o.mz * c.z[i]));
+            let slip = Wrench { force: std::array::from_fn(|i| fx.force[i] + fy.force[i]), torque: std::array::from_fn(|i| fx.torque[i] + fy.torque[i]), body };
+            let normal = Wrench::at_point(s, body, std::array::from_fn(|i| fz * c.z[i]), c.point);
+            [slip, normal, Wrench { body, ..Default::default() }.with_couple(std::array::from_fn(|i| o.mx * c.x[i] + o.my * c.y[i]))]
         }
-        _ => Wrench { body, ..Default::default() },
+        _ => [none; 3],
     };
-    Ok((c, wrench))
+    Ok((c, wrenches))
 }
 
 fn norm(a: Vec3) -> f64 {
