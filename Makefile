@@ -28,6 +28,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/thermal_bench.py
 	cd benchmarks && ../$(PY) mechanics_bench.py
+	$(PY) benchmarks/ride_bench.py
 
 clean:
 	rm -rf $(VENV) target demo-out
