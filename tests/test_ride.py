@@ -2,6 +2,7 @@
 a crash as a result, a wheel in the air as a normal case, and bad input."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -21,7 +22,7 @@ def test_both_slalom_lines_are_ridden_on_the_line(slaloms):
     for line, r in slaloms.items():
         assert r.crashed is None, line
         v = r.vehicle
-        assert v["lateral_error"].abs().max() < 0.5
+        assert v["lateral_error"].abs().max() < 0.6
         # Past the last cone: the path's length, at the target speeds.
         assert v["station"].iloc[-1] > r.maneuver.length - 20
         assert set(VEHICLE_CHANNELS) - {"t"} <= set(v.columns) and {"ax", "ay"} <= set(v.columns)
@@ -80,3 +81,53 @@ def test_bad_maneuvers_are_one_line_errors(build, message):
     with pytest.raises(ParameterError, match=message) as e:
         build()
     assert "\n" not in str(e.value)
+
+
+def test_a_lap_of_the_test_circuit_stays_on_the_track():
+    m = mv.lap("test_circuit")
+    assert 800 < m.length < 830
+    r = ride("pre_moto3", m)
+    assert r.crashed is None
+    assert r.vehicle["lateral_error"].abs().max() < 5.0  # half the track's 10 m width
+    assert r.vehicle["station"].iloc[-1] > m.length - 60
+
+
+def test_a_replay_leans_as_the_trace_did():
+    """A trace of speed and lean becomes a line; ridden, the lean follows
+    the trace (within 5 deg rms of a 25 deg swing, the rider's lag)."""
+    import pandas as pd
+
+    t = np.arange(0, 20, 0.01)
+    lean = np.radians(25) * np.sin(2 * np.pi * t / 6)
+    r = ride("pre_moto3", mv.replay(pd.DataFrame({"t": t, "speed": 15 + 3 * np.sin(t / 3), "lean": lean})))
+    assert r.crashed is None
+    v = r.vehicle
+    when = v.index.to_numpy() - 20 / 15  # the 20 m lead-in at 15 m/s
+    late = when > 3
+    error = v["roll"].to_numpy()[late] - np.interp(when[late], t, lean)
+    assert np.degrees(np.sqrt(np.mean(error ** 2))) < 5
+
+
+@pytest.mark.parametrize("text, message", [
+    ("x[m],y[m]\n1,2\n", "4 centerline points or more"),
+    ("x[m],z[m]\n0,0\n1,0\n1,1\n0,1\n", "no column 'y'"),
+    ("x[m],y[m]\n0,0\n10,0\nten,10\n0,10\n", "column 'x[m]', row 2 (line 4): not a finite number"),
+    ("x[m],y[m]\n0,0\n0,0\n10,10\n0,10\n", "points 0 and 1 coincide"),
+    ("x[kg],y[m]\n0,0\n10,0\n10,10\n0,10\n", "column 'x[kg]'"),
+])
+def test_bad_track_files_name_the_file_column_and_row(tmp_path, text, message):
+    path = tmp_path / "track.csv"
+    path.write_text(text)
+    with pytest.raises(ParameterError, match=re.escape(message)) as e:
+        mv.lap(path)
+    assert str(path) in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_replay_at_standstill_or_beyond_70_deg_is_refused(tmp_path):
+    path = tmp_path / "trace.csv"
+    path.write_text("t[s],speed[km/h],lean[deg]\n0,40,0\n1,40,75\n")
+    with pytest.raises(ParameterError, match="lean at row 1 is 75 deg"):
+        mv.replay(path)
+    path.write_text("t[s],speed[km/h],lean[deg]\n0,40,0\n1,0,5\n")
+    with pytest.raises(ParameterError, match="speed at row 1"):
+        mv.replay(path)

@@ -334,6 +334,7 @@ class RiderGains(CoreModel):
     steer_rate: float
     speed: float
     speed_integral: float
+    speed_preview: float
     max_lean: float
 
 

@@ -486,7 +486,7 @@ impl MfStepper {
             return Err(value_error(format!("MfStepper.step: dt = {dt} must be finite and positive")));
         }
         let w = WheelState { fz, vx, slip_ratio: kappa, slip_angle: alpha, camber: gamma, t_air: 0.0, t_track: 0.0 };
-        let c = Contact { grip: 1.0, p_gauge: pressure.unwrap_or(self.inflpres), patch: None, radius: self.radius };
+        let c = Contact { grip: 1.0, p_gauge: pressure.unwrap_or(self.inflpres), patch: None, radius: self.radius, normal_spin: None };
         self.mechanics.advance(&w, &c, dt);
         let last = self.mechanics.last_mf().expect("a Magic Formula");
         let d = PyDict::new(py);

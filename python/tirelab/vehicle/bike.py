@@ -115,6 +115,8 @@ class ChassisGeometry(Spec):
     swingarm_length: NonNegativeLength
     pivot_height: Length
     minimum_trail: Distance = 0.0
+    #: The handlebars turn at most this far each way (full bikes), rad.
+    steering_lock: Angle = Field(default=math.radians(35), gt=0, lt=math.radians(80))
 
     @field_validator("caster_angle")
     @classmethod

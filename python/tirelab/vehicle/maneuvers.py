@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
@@ -189,3 +190,142 @@ def lane_change(*, speed: Quantity = "15 m/s", offset: Quantity = "3.5 m") -> Ma
     grid = np.arange(0.0, s[-1], DS)
     return Maneuver("lane change", np.interp(grid, s, x), np.interp(grid, s, y), np.full(len(grid), v),
                     description=f"{w:g} m offset at {v:g} m/s")
+
+
+def _read_columns(path, required: dict[str, str], optional: dict[str, str], what: str) -> dict[str, np.ndarray]:
+    """The columns of a CSV whose header labels carry units (`x[m]`), in SI;
+    every failure a one-line error naming the file, the column and the row."""
+    import pandas as pd
+
+    from ..errors import csv_problem, one_line
+    from ..units import split_label, to_si
+
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"{path}: no such {what} file")
+    try:
+        df = pd.read_csv(path, comment="#")
+    except pd.errors.ParserError as e:
+        raise ParameterError(f"{path}: {csv_problem(e)}") from None
+    except Exception as e:
+        raise ParameterError(f"{path}: cannot read: {one_line(e)}") from None
+    labels = {split_label(c)[0]: c for c in df.columns}
+    out = {}
+    for name, unit in {**required, **optional}.items():
+        if name not in labels:
+            if name in required:
+                raise ParameterError(f"{path}: no column '{name}' (expected {', '.join(f'{n}[{u}]' for n, u in required.items())})")
+            continue
+        label = labels[name]
+        given = split_label(label)[1] or unit
+        values = pd.to_numeric(df[label], errors="coerce").to_numpy(dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if len(bad):
+            raise ParameterError(f"{path}: column '{label}', row {bad[0]} (line {bad[0] + 2 + _comment_lines(path)}): "
+                                 f"not a finite number: {df[label].iloc[bad[0]]!r}")
+        try:
+            out[name] = to_si(values, given, unit)
+        except ValueError as e:
+            raise ParameterError(f"{path}: column '{label}': {e}") from None
+    return out
+
+
+def _comment_lines(path: Path) -> int:
+    n = 0
+    with open(path, encoding="utf-8", errors="replace") as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            n += 1
+    return n
+
+
+def _resample_closed(x: np.ndarray, y: np.ndarray, where: str) -> tuple[np.ndarray, np.ndarray]:
+    """A closed centerline through the points (periodic cubic spline on
+    their chord length), sampled every DS."""
+    from scipy.interpolate import CubicSpline
+
+    if len(x) < 4:
+        raise ParameterError(f"{where}: a track needs 4 centerline points or more, not {len(x)}")
+    if math.hypot(x[-1] - x[0], y[-1] - y[0]) < 1e-6:  # given closed: drop the repeat
+        x, y = x[:-1], y[:-1]
+    seg = np.hypot(np.diff(np.append(x, x[0])), np.diff(np.append(y, y[0])))
+    if np.any(seg < 1e-6):
+        i = int(np.argmin(seg))
+        raise ParameterError(f"{where}: points {i} and {(i + 1) % len(x)} coincide")
+    u = np.concatenate([[0.0], np.cumsum(seg)])
+    sx = CubicSpline(u, np.append(x, x[0]), bc_type="periodic")
+    sy = CubicSpline(u, np.append(y, y[0]), bc_type="periodic")
+    fine = np.linspace(0.0, u[-1], int(u[-1] / (DS / 4)) + 1)
+    fx, fy = sx(fine), sy(fine)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fx), np.diff(fy)))])
+    grid = np.arange(0.0, s[-1], DS)
+    return np.interp(grid, s, fx), np.interp(grid, s, fy)
+
+
+def lap(track="test_circuit", *, laps: int = 1, top_speed: Quantity = "40 m/s", lateral_acceleration: Quantity = "8 m/s^2",
+        acceleration: Quantity = "5 m/s^2", braking: Quantity = "7 m/s^2", start_speed: Quantity = "15 m/s") -> Maneuver:
+    """Laps of a track: a centerline CSV (`x[m], y[m]`, optional `width[m]`;
+    closed: the last point joins the first) or the shipped `test_circuit`.
+    The line is the centerline; the speed profile the fastest within the
+    lateral, acceleration and braking limits, from `start_speed`."""
+    from importlib import resources
+
+    if not isinstance(laps, int) or laps < 1:
+        raise ParameterError(f"lap: laps = {laps!r}: 1 or more")
+    shipped = Path(str(resources.files("tirelab") / "data" / "tracks" / f"{track}.csv"))
+    path = shipped if isinstance(track, str) and not Path(track).suffix and shipped.is_file() else Path(track)
+    cols = _read_columns(path, {"x": "m", "y": "m"}, {"width": "m"}, "track")
+    x, y = _resample_closed(cols["x"], cols["y"], str(path))
+    x, y = np.tile(x, laps), np.tile(y, laps)
+    x, y = np.append(x, x[0]), np.append(y, y[0])
+    man = Maneuver("lap", x, y, np.zeros(len(x)))
+    kappa = man.curvature()
+    v = speed_profile(kappa, si(top_speed, "m/s", "top_speed", positive=True),
+                      si(lateral_acceleration, "m/s^2", "lateral_acceleration", positive=True),
+                      si(acceleration, "m/s^2", "acceleration", positive=True),
+                      si(braking, "m/s^2", "braking", positive=True),
+                      start=si(start_speed, "m/s", "start_speed", positive=True))
+    length = man.length / laps
+    return Maneuver(f"{laps} lap{'s' if laps > 1 else ''} of {path.stem}", x, y, v,
+                    description=f"{length:.0f} m a lap, {v.min():.1f} to {v.max():.1f} m/s")
+
+
+def replay(trace, *, lead_in: Quantity = "20 m") -> Maneuver:
+    """A line and speed that reproduce a measured speed and lean-angle trace
+    (a CSV with `t[s]`, `speed[...]`, `lean[...]`, units in the header, or a
+    DataFrame of t, speed, lean in SI): the path's curvature is the one that
+    lean holds in a steady turn, `k = g tan(lean) / v^2` (lean positive to
+    the right turns right; the crown's offset and the wheels' gyroscopic
+    moment are left out, a fraction of a degree: docs/validation.md), laid
+    out along the distance the speed covers; the rider then rides it,
+    leaning as the trace did."""
+    import pandas as pd
+
+    if isinstance(trace, pd.DataFrame):
+        missing = {"t", "speed", "lean"} - set(trace.columns)
+        if missing:
+            raise ParameterError(f"replay: the trace needs columns t, speed, lean (missing {', '.join(sorted(missing))})")
+        cols = {k: trace[k].to_numpy(dtype=float) for k in ("t", "speed", "lean")}
+        where = "replay trace"
+    else:
+        cols = _read_columns(trace, {"t": "s", "speed": "m/s", "lean": "rad"}, {}, "trace")
+        where = str(trace)
+    t, v, lean = cols["t"], cols["speed"], cols["lean"]
+    if len(t) < 2 or np.any(np.diff(t) <= 0):
+        raise ParameterError(f"{where}: t must increase, over 2 rows or more")
+    if np.any(v <= 0.5):
+        i = int(np.argmax(v <= 0.5))
+        raise ParameterError(f"{where}: speed at row {i} is {v[i]:g} m/s: a replay rides at 0.5 m/s or more")
+    if np.any(np.abs(lean) >= math.radians(70)):
+        i = int(np.argmax(np.abs(lean) >= math.radians(70)))
+        raise ParameterError(f"{where}: lean at row {i} is {math.degrees(lean[i]):.0f} deg, beyond 70 deg")
+    s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+    lead = si(lead_in, "m", "lead_in", positive=True)
+    grid = np.arange(0.0, s[-1] + lead, DS)
+    along = np.clip(grid - lead, 0.0, s[-1])
+    speed = np.interp(along, s, v)
+    kappa = -G * np.tan(np.interp(along, s, lean)) / speed ** 2
+    kappa[grid < lead] = 0.0
+    x, y = _from_curvature(kappa)
+    return Maneuver("replay", x, y, speed, description=f"{t[-1] - t[0]:.1f} s of trace, {s[-1]:.0f} m")

@@ -88,6 +88,7 @@ def mjcf(bike: Bike, *, timestep: float, integrator: str = "Euler", energy: bool
         return (f'<body name="{end}_wheel" pos="{_vec(origin - parent)}">'
                 f'<joint name="{end}_spin" type="hinge" axis="0 1 0"/>{_inertial(bodies[f"{end}_wheel"], origin)}</body>')
 
+    lock = f' range="{-bike.spec.geometry.steering_lock:.17g} {bike.spec.geometry.steering_lock:.17g}"' if full else ""
     rider = (f'<body name="rider">{_inertial(bodies["rider"], np.zeros(3))}</body>' if "rider" in bodies else "")
     if full:
         rear = (f'<body name="swingarm" pos="{_vec(pivot)}">{_spring("swingarm", "hinge", [0, 1, 0], s.swingarm)}'
@@ -101,7 +102,7 @@ def mjcf(bike: Bike, *, timestep: float, integrator: str = "Euler", energy: bool
   <option timestep="{timestep:.17g}" integrator="{integrator}" gravity="0 0 {-GRAVITY}"><flag contact="disable"{' energy="enable"' if energy else ''}/></option>
   <worldbody>
     <body name="rear_frame"><freejoint name="root"/>{_inertial(bodies["rear_frame"], np.zeros(3))}{rider}{rear}
-      <body name="steering" pos="{_vec(h)}"><joint name="steer" type="hinge" axis="{_vec(up)}"/>
+      <body name="steering" pos="{_vec(h)}"><joint name="steer" type="hinge" axis="{_vec(up)}"{lock}/>
         {_inertial(bodies["steering"], h)}{front}</body>
     </body>
   </worldbody>

@@ -35,7 +35,7 @@ MAX_PATH_ERROR = 5.0
 
 #: The rider's default gains (docs/physics.md, the virtual rider).
 DEFAULT_GAINS = core.RiderGains(preview=1.0, min_preview_distance=4.0, roll=150.0, roll_rate=30.0, steer_rate=4.0,
-                                speed=120.0, speed_integral=30.0, max_lean=math.radians(55))
+                                speed=120.0, speed_integral=30.0, speed_preview=0.5, max_lean=math.radians(55))
 
 VEHICLE_CHANNELS: tuple[str, ...] = tuple(_core.VEHICLE_CHANNELS)
 TIRE_CHANNELS: tuple[str, ...] = (*_core.WHEEL_INPUTS, *_core.TIRE_OUTPUTS)

@@ -94,6 +94,8 @@ pub struct TireComponent {
     handed: (f64, f64),
     thermal_steps: u64,
     scratch: Outputs,
+    /// The wheel's spin about the road normal over the present step, when the caller gives it.
+    normal_spin: Option<f64>,
     output: TireOutput,
     step_output: TireOutput,
 }
@@ -131,6 +133,7 @@ impl TireComponent {
             handed: (0.0, 0.0),
             thermal_steps: 0,
             scratch,
+            normal_spin: None,
             output: TireOutput::default(),
             step_output: TireOutput::default(),
         };
@@ -196,6 +199,13 @@ impl TireComponent {
 
     /// Advances the tire by `dt` at the wheel state `w` (held over the step).
     pub fn step(&mut self, w: &WheelState, dt: f64) -> Result<&TireOutput, StepError> {
+        self.step_spinning(w, None, dt)
+    }
+
+    /// `step`, the wheel spinning at `normal_spin` about the road normal
+    /// (rad/s; None: the camber spin alone), for the sliding power.
+    pub fn step_spinning(&mut self, w: &WheelState, normal_spin: Option<f64>, dt: f64) -> Result<&TireOutput, StepError> {
+        self.normal_spin = normal_spin;
         // A caller's step is a vehicle loop's (ms); an hour bounds the work one call may ask for.
         if !(dt > 0.0 && dt <= MAX_STEP) {
             return Err(StepError { t: self.time(), message: format!("step dt = {dt}: must be positive and at most {MAX_STEP} s") });
@@ -239,7 +249,7 @@ impl TireComponent {
         let slide_speed = w.vx.abs() * (w.slip_ratio.powi(2) + w.slip_angle.tan().powi(2)).sqrt();
         let grip = self.grip_factor(slide_speed);
         let patch = self.thermal.patch_at(w.fz, self.p_gauge, w.camber)?;
-        let c = Contact { grip, p_gauge: self.p_gauge, patch, radius: self.radius };
+        let c = Contact { grip, p_gauge: self.p_gauge, patch, radius: self.radius, normal_spin: self.normal_spin };
         let o = self.mechanics.advance(w, &c, h);
         self.acc_time += h;
         self.acc_wheel.iter_mut().zip(w.as_array()).for_each(|(s, v)| *s += v * h);

@@ -78,6 +78,10 @@ pub struct Contact {
     pub patch: Option<Patch>,
     /// Rolling radius when no Magic Formula gives one, m.
     pub radius: f64,
+    /// The wheel's spin about the road normal, rad/s, when a vehicle model
+    /// knows it (camber spin and yaw rate); None: the camber spin `omega
+    /// sin(gamma)` alone.
+    pub normal_spin: Option<f64>,
 }
 
 enum Model {
@@ -105,13 +109,14 @@ enum Model {
 /// with the slip velocities of the contact, `Vsx = -kappa' |vx|`, `Vsy =
 /// tan(alpha') |vx|` (the patch slides at the relaxed slips; the carcass
 /// stores the difference), and the spin of a cambered wheel about the road
-/// normal, `omega sin(gamma)` (its turn slip, against which the aligning
-/// moment works), never negative. The source's eq. 8 (`|Fx kappa' vx| + |Fy
+/// normal (`omega sin(gamma)` from the camber, plus the yaw rate when the
+/// vehicle gives it: the turn slip, against which the aligning moment
+/// works), never negative. The source's eq. 8 (`|Fx kappa' vx| + |Fy
 /// tan(alpha') vx|`) is this without camber, where each force opposes its
 /// slip; with camber the camber thrust is not dissipative and the aligning
 /// moment is (docs/physics.md, section 11).
-fn sliding_power(o: &MfOutput, kappa: f64, alpha: f64, v: f64, camber: f64) -> f64 {
-    (o.fx * kappa * v - o.fy * alpha.tan() * v - o.mz * o.omega * camber.sin()).max(0.0)
+fn sliding_power(o: &MfOutput, kappa: f64, alpha: f64, v: f64, normal_spin: f64) -> f64 {
+    (o.fx * kappa * v - o.fy * alpha.tan() * v - o.mz * normal_spin).max(0.0)
 }
 
 /// The mechanics of a tire stepped in time: substeps, slip relaxation and
@@ -238,7 +243,8 @@ impl Mechanics {
                 *last = o;
                 *contact = (input.kappa, input.alpha);
                 let v = w.vx.abs();
-                let friction_power = sliding_power(&o, input.kappa, input.alpha, v, w.camber);
+                let normal_spin = c.normal_spin.unwrap_or(o.omega * w.camber.sin());
+                let friction_power = sliding_power(&o, input.kappa, input.alpha, v, normal_spin);
                 MechanicsOutput {
                     fx: o.fx,
                     fy: o.fy,
@@ -312,7 +318,7 @@ mod tests {
     const P: f64 = 1.9e5;
 
     fn contact(grip: f64, patch: Option<Patch>) -> Contact {
-        Contact { grip, p_gauge: P, patch, radius: 0.3149 }
+        Contact { grip, p_gauge: P, patch, radius: 0.3149, normal_spin: None }
     }
 
     fn transient() -> Mechanics {

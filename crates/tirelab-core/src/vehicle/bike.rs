@@ -192,6 +192,14 @@ struct TiredWheel {
     brake: f64,
     /// The rolling radius of the slip (effective, at the camber), m.
     rolling_radius: f64,
+    /// When its slips last passed SATURATED_SLIP_ANGLE or _RATIO, s.
+    saturated_at: f64,
+}
+
+impl TiredWheel {
+    fn saturated(&self) -> bool {
+        self.state.fz > 0.0 && (self.state.slip_angle.abs() > SATURATED_SLIP_ANGLE || self.state.slip_ratio.abs() > SATURATED_SLIP_RATIO)
+    }
 }
 
 /// Below this load on the other wheel the rider eases off the drive (the
@@ -200,7 +208,9 @@ const LIFT_LOAD: f64 = 150.0;
 /// A frame pitched beyond this has flipped over, rad.
 const CRASH_PITCH: f64 = 0.8;
 
-/// The slips beyond which a tire counts as saturated when the bike falls.
+/// The slips beyond which a tire counts as saturated, and how long before a
+/// fall a saturated tire is named as its cause, s.
+const SATURATION_MEMORY: f64 = 1.0;
 const SATURATED_SLIP_ANGLE: f64 = 0.2;
 const SATURATED_SLIP_RATIO: f64 = 0.3;
 
@@ -262,7 +272,7 @@ impl BikeModel {
         let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.gravity, (cfg.drive.max_wheel_torque, total_brake))?;
         let wheel = |c: &WheelConfig, key: &str, tire: TireComponent| -> Result<TiredWheel, ConfigError> {
             let state = WheelState { fz: 0.0, vx: 0.0, slip_ratio: 0.0, slip_angle: 0.0, camber: 0.0, t_air: cfg.t_air, t_track: cfg.t_track };
-            Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0, rolling_radius: 0.0 })
+            Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0, rolling_radius: 0.0, saturated_at: f64::NEG_INFINITY })
         };
         let front = wheel(&cfg.front, "bike.front", front)?;
         let rear = wheel(&cfg.rear, "bike.rear", rear)?;
@@ -493,7 +503,13 @@ impl BikeModel {
     }
 
     fn check_crash(&mut self, sensed: &Sensed, contacts: &[Option<Contact>; 2]) {
-        let saturated = |w: &TiredWheel| w.state.fz > 0.0 && (w.state.slip_angle.abs() > SATURATED_SLIP_ANGLE || w.state.slip_ratio.abs() > SATURATED_SLIP_RATIO);
+        for w in [&mut self.front, &mut self.rear] {
+            if w.saturated() {
+                w.saturated_at = self.time;
+            }
+        }
+        let now = self.time;
+        let saturated = |w: &TiredWheel| now - w.saturated_at <= SATURATION_MEMORY;
         let reason = if sensed.roll.abs() > self.cfg.crash_roll || contacts.iter().any(|c| c.is_none()) {
             let cause = match (saturated(&self.front), saturated(&self.rear)) {
                 (true, true) => "both tires saturated",
@@ -541,7 +557,11 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result
         None => (0.0, WheelState { fz: 0.0, ..w.state }),
     };
     w.state = state;
-    let o = w.tire.step(&w.state, dt)?.mechanics;
+    let normal_spin = c.map(|c| {
+        let om = s.angular_velocity(w.wheel.link.body);
+        om[0] * c.z[0] + om[1] * c.z[1] + om[2] * c.z[2]
+    });
+    let o = w.tire.step_spinning(&w.state, normal_spin, dt)?.mechanics;
     w.forces = (o.fx, o.fy);
     let body = w.wheel.link.body;
     let none = Wrench { body, ..Default::default() };

@@ -13,7 +13,8 @@
 //! `tau = -k_roll (phi - phi_ref) - k_roll_rate p - k_steer_rate delta'`,
 //! the gains data (`RiderGains`). The speed loop is a PI on the speed error giving a wheel
 //! torque: positive drives the rear wheel (to the drive's limit), negative
-//! brakes both (the brakes' share and limit).
+//! brakes both (the brakes' share and limit); its target is the path's speed
+//! `speed_preview` seconds ahead, so that the rider brakes before a corner.
 
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -43,9 +44,12 @@ pub struct RiderGains {
     pub roll: f64,
     pub roll_rate: f64,
     pub steer_rate: f64,
-    /// Wheel torque per speed error, N m s/m, and per its integral, N m/m.
+    /// Wheel torque per speed error, N m s/m, and per its integral, N m/m;
+    /// the error is against the target speed this far ahead, s (a rider
+    /// brakes before the corner, not in it).
     pub speed: f64,
     pub speed_integral: f64,
+    pub speed_preview: f64,
     /// The largest lean the rider asks for, rad.
     pub max_lean: f64,
 }
@@ -129,7 +133,7 @@ impl Path {
 impl Rider {
     pub fn new(path: Path, gains: RiderGains, gravity: f64, torque_limits: (f64, f64)) -> Result<Self, ConfigError> {
         path.validate()?;
-        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.max_lean];
+        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.speed_preview, gains.max_lean];
         if g.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(ConfigError::new("rider.gains", "must be finite and not negative"));
         }
@@ -172,7 +176,7 @@ impl Rider {
         let curvature = 2.0 * ahead_left / l2;
         let target_roll = (-(s.speed * s.speed * curvature / self.gravity).atan()).clamp(-g.max_lean, g.max_lean);
         let steer_torque = -g.roll * (s.roll - target_roll) - g.roll_rate * s.roll_rate - g.steer_rate * s.steer_rate;
-        let target_speed = self.path.at(station).2;
+        let target_speed = self.path.at(station + g.speed_preview * s.speed.abs()).2;
         let error = target_speed - s.speed;
         let integral = self.speed_error_integral + error * dt;
         let wheel_torque = g.speed * error + g.speed_integral * integral;
