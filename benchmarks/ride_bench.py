@@ -52,7 +52,7 @@ def main() -> dict:
     multibody = per_call(lambda: (mujoco.mj_step1(m, d), mujoco.mj_step2(m, d)))
 
     configs = [_component_configs(bike.tires[e], "mf", True, True, 16, 0.1, 298.15, MECHANICS_DT) for e in ("front", "rear")]
-    cfg = rides._config(bike, mb, man, rides.DEFAULT_GAINS, 298.15, 308.15, 0.01)
+    cfg = rides._config(bike, mb, man, rides._gains(bike, None), 298.15, 308.15, 0.01)
     stepper = _core.BikeStepper(cfg.to_json(), configs[0][1], configs[0][2], configs[1][1], configs[1][2], 0.0)
     rides._place(mb, man)
     mujoco.mj_step1(m, d)

@@ -179,7 +179,7 @@ def built_configs():
     yield "WheelsConfig", wheels_config(mb.bike, mb.model, contract.RigidRolling(stiffness=2e5, damping=1e3, creep=1e3))
     from tirelab.vehicle import maneuvers, rides
 
-    yield "BikeConfig", rides._config(mb.bike, mb, maneuvers.straight(length="10 m"), rides.DEFAULT_GAINS, 298.0, 308.0, 0.01)
+    yield "BikeConfig", rides._config(mb.bike, mb, maneuvers.straight(length="10 m"), rides._gains(mb.bike, None), 298.0, 308.0, 0.01)
 
 
 def test_what_the_builders_send_fits_the_core_and_is_accepted():

@@ -131,3 +131,21 @@ def test_a_replay_at_standstill_or_beyond_70_deg_is_refused(tmp_path):
     path.write_text("t[s],speed[km/h],lean[deg]\n0,40,0\n1,0,5\n")
     with pytest.raises(ParameterError, match="speed at row 1"):
         mv.replay(path)
+
+
+def test_rider_gains_are_data_and_overrides_take_units(tmp_path):
+    import yaml
+
+    from tirelab.vehicle import Bike
+    from tirelab.vehicle.rides import _gains
+
+    assert _gains(Bike.load("pre_moto3"), None).roll == 150.0
+    assert _gains(Bike.load("pre_moto3"), {"preview": "800 ms"}).preview == pytest.approx(0.8)
+    path = tmp_path / "bike.yaml"
+    path.write_text(yaml.safe_dump({"base": "pre_moto3", "rider": {"gains": {"roll": "90 N*m/rad"}}}))
+    assert _gains(Bike.load(path), None).roll == pytest.approx(90.0)
+    path.write_text(yaml.safe_dump({"base": "pre_moto3", "rider": {"gains": {"roll": "90 N*m"}}}))
+    with pytest.raises(ParameterError, match="rider.gains.roll"):
+        Bike.load(path)
+    with pytest.raises(ParameterError, match="gains key 'rol'"):
+        _gains(Bike.load("pre_moto3"), {"rol": 3})

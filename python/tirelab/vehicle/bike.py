@@ -174,10 +174,25 @@ class Suspension(Spec):
     rear: RearSuspension
 
 
+class RiderGains(Spec):
+    """The virtual rider's gains (docs/physics.md, section 18); the defaults
+    ride the shipped bikes on every shipped maneuver at 5 to 40 m/s."""
+
+    preview: Annotated[float, si_field("s"), Field(gt=0)] = 1.0
+    min_preview_distance: Length = 4.0
+    roll: Annotated[float, si_field("N*m/rad"), Field(ge=0)] = 150.0
+    roll_rate: Annotated[float, si_field("N*m*s/rad"), Field(ge=0)] = 30.0
+    steer_rate: Annotated[float, si_field("N*m*s/rad"), Field(ge=0)] = 4.0
+    speed: Annotated[float, si_field("N*m*s/m"), Field(ge=0)] = 120.0
+    speed_integral: Annotated[float, si_field("N*m/m"), Field(ge=0)] = 30.0
+    speed_preview: Annotated[float, si_field("s"), Field(ge=0)] = 0.5
+    max_lean: Angle = Field(default=math.radians(55), gt=0, lt=math.radians(70))
+
+
 class Rider(Spec):
-    """The rider's body; the upper body leans about a longitudinal axis at
-    `lean_axis_height` (a hinge the rider holds with the gains of the rider
-    model)."""
+    """The rider's body (welded to the rear frame for now; the upper body's
+    lean about a longitudinal axis at `lean_axis_height` is not modelled
+    yet), and how the rider rides (`gains`)."""
 
     source: Source
     mass: Mass
@@ -185,6 +200,7 @@ class Rider(Spec):
     inertia: Inertia
     lean_axis_height: Length
     max_lean: Angle = Field(default=math.radians(30), gt=0, lt=math.radians(60))
+    gains: RiderGains = RiderGains()
 
 
 class Drive(Spec):
@@ -421,6 +437,11 @@ class Bike(ParameterSet):
                 if s.reference_stroke > s.travel:
                     self._fail(f"suspension.{end}.reference_stroke", f"{s.reference_stroke * 1e3:.1f} mm is beyond "
                                f"the travel ({s.travel * 1e3:.1f} mm)")
+
+    @property
+    def rider_gains(self) -> RiderGains:
+        """The rider's gains: the bike file's, or the defaults."""
+        return self.spec.rider.gains if self.spec.rider is not None else RiderGains()
 
     def describe(self) -> dict:
         """What the geometry gives: trail, wheelbase, the axles, the mass and its centre."""

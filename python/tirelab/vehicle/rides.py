@@ -33,9 +33,6 @@ AIR_DENSITY = 1.225
 CRASH_ROLL = math.radians(70)
 MAX_PATH_ERROR = 5.0
 
-#: The rider's default gains (docs/physics.md, the virtual rider).
-DEFAULT_GAINS = core.RiderGains(preview=1.0, min_preview_distance=4.0, roll=150.0, roll_rate=30.0, steer_rate=4.0,
-                                speed=120.0, speed_integral=30.0, speed_preview=0.5, max_lean=math.radians(55))
 
 VEHICLE_CHANNELS: tuple[str, ...] = tuple(_core.VEHICLE_CHANNELS)
 TIRE_CHANNELS: tuple[str, ...] = (*_core.WHEEL_INPUTS, *_core.TIRE_OUTPUTS)
@@ -172,13 +169,24 @@ def _unit_of(column: str) -> tuple[str, float, float]:
     return ("-", 1.0, 0.0)
 
 
+#: The unit of each rider gain (`Bike.rider_gains`), for overrides given as numbers or quantities.
+GAIN_UNITS = {"preview": "s", "min_preview_distance": "m", "roll": "N*m/rad", "roll_rate": "N*m*s/rad",
+              "steer_rate": "N*m*s/rad", "speed": "N*m*s/m", "speed_integral": "N*m/m", "speed_preview": "s",
+              "max_lean": "rad"}
+
+
 def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:
-    base = DEFAULT_GAINS.model_dump()
+    """The bike's rider gains (its file's `rider.gains`, or the defaults),
+    with `gains` over them (quantities, strings with units, or SI numbers)."""
+    values = bike.rider_gains.model_dump()
     for key, value in (gains or {}).items():
-        if key not in base:
-            raise ParameterError(f"ride: gains key '{key}': unknown; known: {', '.join(base)}")
-        base[key] = float(value)
-    return core.RiderGains(**base)
+        if key not in GAIN_UNITS:
+            raise ParameterError(f"ride: gains key '{key}': unknown; known: {', '.join(GAIN_UNITS)}")
+        v = si(value, GAIN_UNITS[key], f"gains {key}")
+        if not (math.isfinite(v) and v >= 0):
+            raise ParameterError(f"ride: gains {key} = {value}: must be finite and not negative")
+        values[key] = v
+    return core.RiderGains(**values)
 
 
 def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGains, t_air: float, t_track: float,
