@@ -144,7 +144,7 @@ def test_rider_gains_are_data_and_overrides_take_units(tmp_path):
     path = tmp_path / "bike.yaml"
     path.write_text(yaml.safe_dump({"base": "pre_moto3", "rider": {"gains": {"roll": "90 N*m/rad"}}}))
     assert _gains(Bike.load(path), None).roll == pytest.approx(90.0)
-    path.write_text(yaml.safe_dump({"base": "pre_moto3", "rider": {"gains": {"roll": "90 N*m"}}}))
+    path.write_text(yaml.safe_dump({"base": "pre_moto3", "rider": {"gains": {"roll": "90 m/s"}}}))
     with pytest.raises(ParameterError, match="rider.gains.roll"):
         Bike.load(path)
     with pytest.raises(ParameterError, match="gains key 'rol'"):
