@@ -25,7 +25,7 @@ def test_shipped_bikes_load(name):
 
 def test_trail_and_wheelbase_follow_the_geometry():
     """Trail (R_f sin(e) - d) / cos(e) (Cossalter, Motorcycle Dynamics,
-    ch. 1); the paper's variants: a steeper fork turns the steering axis
+    ch. 1); the paper's variants: a more raked fork turns the steering axis
     about its point on the frame, a longer swingarm moves only the rear
     axle back."""
     base, fork, arm = (Bike.load(n) for n in SHIPPED[1:])
@@ -92,6 +92,8 @@ def write_variant(tmp_path: Path, changes: dict, base="pre_moto3") -> Path:
     ({"wheels": {"front": {"tire": "no_such_tire"}}}, "wheels.front.tire", "unknown tire"),
     ({"brakes": {"front_share": 1.5}}, "brakes.front_share", "less than or equal to 1"),
     ({"geometry": {"castor_angle": "20 deg"}}, "geometry.castor_angle", "Extra inputs"),
+    ({"drive": {"gearbox_sprocket_centre": ["-600 mm", "400 mm"]}}, "drive.gearbox_sprocket_centre", "ahead of the rear axle"),
+    ({"rider": {"lean_axis_height": "650 mm"}}, "rider.lean_axis_height", "Extra inputs"),
 ])
 def test_a_bad_bike_is_one_line_naming_file_and_key(tmp_path, changes, key, message):
     path = write_variant(tmp_path, changes)

@@ -149,3 +149,14 @@ def test_rider_gains_are_data_and_overrides_take_units(tmp_path):
         Bike.load(path)
     with pytest.raises(ParameterError, match="gains key 'rol'"):
         _gains(Bike.load("pre_moto3"), {"rol": 3})
+
+
+def test_a_slippery_road_is_a_crash_where_a_dry_one_is_not():
+    """0.5 g on a 40 m circle: held on the tires' own road, a lowside at 0.3
+    of its grip (the road's factor on both tires' friction)."""
+    turn = mv.steady_turn(radius="40 m", speed="14 m/s", duration="6 s")
+    assert ride("pre_moto3", turn).crashed is None
+    slippery = ride("pre_moto3", turn, road_grip=0.3)
+    assert slippery.crashed is not None and "saturated" in slippery.crashed.reason
+    with pytest.raises(ParameterError, match="road_grip"):
+        ride("pre_moto3", turn, road_grip=0.0)

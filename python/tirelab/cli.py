@@ -288,6 +288,8 @@ class RideManeuver(str, Enum):
     steady_turn = "steady-turn"
     straight = "straight"
     lane_change = "lane-change"
+    lap = "lap"
+    replay = "replay"
 
 
 class Line(str, Enum):
@@ -296,9 +298,15 @@ class Line(str, Enum):
 
 
 def _ride_maneuver(kind: RideManeuver, line: Line, speed: str, cones: int, spacing: str, radius: str,
-                   duration: str, length: str, final_speed: Optional[str]):
+                   duration: str, length: str, final_speed: Optional[str], track: str, laps: int, trace: Optional[Path]):
     from .vehicle import maneuvers as mv
 
+    if kind is RideManeuver.lap:
+        return mv.lap(track, laps=laps, top_speed=_checked(speed, "m/s", "--speed", True))
+    if kind is RideManeuver.replay:
+        if trace is None:
+            raise TirelabError("option --trace: a replay needs a trace CSV (t, speed, lean with units)")
+        return mv.replay(trace)
     if kind is RideManeuver.slalom:
         return mv.slalom(line=line.value, speed=_checked(speed, "m/s", "--speed", True), cones=cones,
                          cone_spacing=_checked(spacing, "m", "--spacing", True))
@@ -349,6 +357,10 @@ def ride_command(
     duration: str = typer.Option("20 s", help="steady turn duration"),
     length: str = typer.Option("200 m", help="straight length"),
     final_speed: Optional[str] = typer.Option(None, help="straight: speed to reach"),
+    track: str = typer.Option("test_circuit", help="lap: shipped track name or centerline CSV (x[m], y[m])"),
+    laps: int = typer.Option(1, help="lap: how many"),
+    trace: Optional[Path] = typer.Option(None, help="replay: CSV of t, speed, lean (units in the header)"),
+    road_grip: float = typer.Option(1.0, help="road grip factor on the tires' friction"),
     t_air: str = typer.Option("25 degC", help="air temperature"),
     t_track: str = typer.Option("35 degC", help="track temperature"),
     dt: str = typer.Option("1 ms", help="multibody step"),
@@ -359,9 +371,9 @@ def ride_command(
     from .vehicle import Bike
 
     _out_folder(out_dir)
-    m = _ride_maneuver(maneuver, line, speed, cones, spacing, radius, duration, length, final_speed)
-    with _options(dt="--dt", t_air="--t-air", t_track="--t-track"):
-        result = _ride_with_progress(Bike.load(bike), m, dt=_checked(dt, "s", "--dt", True),
+    m = _ride_maneuver(maneuver, line, speed, cones, spacing, radius, duration, length, final_speed, track, laps, trace)
+    with _options(dt="--dt", t_air="--t-air", t_track="--t-track", road_grip="--road-grip"):
+        result = _ride_with_progress(Bike.load(bike), m, dt=_checked(dt, "s", "--dt", True), road_grip=road_grip,
                                      t_air=_checked(t_air, "K", "--t-air", True),
                                      t_track=_checked(t_track, "K", "--t-track", True))
     result.write(out_dir)

@@ -377,6 +377,7 @@ class BikeConfig(CoreModel):
     gains: RiderGains
     t_air: float
     t_track: float
+    road_grip: float
     gravity: float
     crash_roll: float
     max_path_error: float

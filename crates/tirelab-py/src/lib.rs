@@ -770,6 +770,14 @@ impl BikeStepper {
             qvel: qvel.as_slice().map_err(|_| value_error("qvel: not a C-contiguous array"))?,
         };
         let qpos = qpos.as_slice().map_err(|_| value_error("qpos: not a C-contiguous array"))?;
+        let (bodies, dofs, qposes) = self.bike.extent();
+        if n < bodies || states.qvel.len() < dofs || qpos.len() < qposes {
+            return Err(value_error(format!(
+                "the arrays are smaller than the bike's model: {n} bodies, {} dofs, {} qpos; it reads {bodies}, {dofs}, {qposes}",
+                states.qvel.len(),
+                qpos.len()
+            )));
+        }
         let qfrc = qfrc_applied.as_slice_mut().map_err(|_| value_error("qfrc_applied: not a C-contiguous array"))?;
         if qfrc.len() != states.qvel.len() {
             return Err(value_error("qfrc_applied: not the length of qvel"));

@@ -6,8 +6,10 @@ The bike's side view is given at its *reference position*: upright, both
 wheels on a flat road, each suspension at its `reference_stroke`. Frame
 points are `[x, z]` (x forward, z up, y to the left by symmetry) from the
 ground point below the swingarm pivot, so that they belong to the frame: a
-longer swingarm moves the rear wheel back, a steeper fork turns the steering
-axis about `steering_axis_point`, and the frame stays where it is. Trail and
+longer swingarm moves the rear wheel back, a more raked fork turns the
+steering axis about `steering_axis_point` (the front axle staying at its
+radius above the road: the fork's length follows, `Bike.fork_length`), and the
+frame stays where it is. Trail and
 wheelbase follow from the geometry (`Bike.trail`, `Bike.wheelbase`) and are
 never entered. A rigid bike (the benchmark) has a swingarm of length 0: its
 rear axle is the pivot.
@@ -190,16 +192,13 @@ class RiderGains(Spec):
 
 
 class Rider(Spec):
-    """The rider's body (welded to the rear frame for now; the upper body's
-    lean about a longitudinal axis at `lean_axis_height` is not modelled
-    yet), and how the rider rides (`gains`)."""
+    """The rider's body, welded to the rear frame (the upper body's lean is
+    not modelled yet), and how the rider rides (`gains`)."""
 
     source: Source
     mass: Mass
     com: Point
     inertia: Inertia
-    lean_axis_height: Length
-    max_lean: Angle = Field(default=math.radians(30), gt=0, lt=math.radians(60))
     gains: RiderGains = RiderGains()
 
 
@@ -429,8 +428,7 @@ class Bike(ParameterSet):
         if not sv.rear_axle[0] < x < sv.front_axle[0]:
             self._fail("bodies", f"the bike's centre of mass ({x * 1e3:.1f} mm from the pivot) lies outside the "
                        f"wheelbase ({sv.rear_axle[0] * 1e3:.1f} to {sv.front_axle[0] * 1e3:.1f} mm): it cannot stand")
-        if self.spec.rider is not None and self.spec.rider.lean_axis_height >= self.spec.rider.com[1]:
-            self._fail("rider.lean_axis_height", "the rider's centre of mass must be above the lean axis")
+        self._check_drive()
         if self.spec.suspension is not None:
             for end in ("front", "rear"):
                 s = getattr(self.spec.suspension, end)
@@ -443,6 +441,26 @@ class Bike(ParameterSet):
         """The rider's gains: the bike file's, or the defaults."""
         return self.spec.rider.gains if self.spec.rider is not None else RiderGains()
 
+    def _check_drive(self):
+        """The chain runs forward from the rear sprocket to the gearbox
+        sprocket, which lies ahead of the rear axle, clear of it."""
+        d = self.spec.drive
+        if d is None:
+            return
+        axle = self.side_view.rear_axle
+        gx, gz = d.gearbox_sprocket_centre
+        span = math.hypot(gx - axle[0], gz - axle[1])
+        if gx <= axle[0] or span <= d.gearbox_sprocket_radius + d.rear_sprocket_radius:
+            self._fail("drive.gearbox_sprocket_centre", f"[{gx * 1e3:.1f}, {gz * 1e3:.1f}] mm: the gearbox sprocket must "
+                       f"be ahead of the rear axle and clear of the rear sprocket ({span * 1e3:.1f} mm apart, the "
+                       f"sprockets' radii sum to {(d.gearbox_sprocket_radius + d.rear_sprocket_radius) * 1e3:.1f} mm)")
+
+    @property
+    def fork_length(self) -> float:
+        """From the steering-axis point down the axis to the front axle's foot, m."""
+        sv = self.side_view
+        return float(np.dot(sv.steering_axis_point - sv.front_axle, sv.steering_axis))
+
     def describe(self) -> dict:
         """What the geometry gives: trail, wheelbase, the axles, the mass and its centre."""
         sv = self.side_view
@@ -454,6 +472,7 @@ class Bike(ParameterSet):
             "caster_angle": f"{math.degrees(self.spec.geometry.caster_angle):.2f} deg",
             "front_axle": f"[{sv.front_axle[0] * 1e3:.1f}, {sv.front_axle[1] * 1e3:.1f}] mm",
             "rear_axle": f"[{sv.rear_axle[0] * 1e3:.1f}, {sv.rear_axle[1] * 1e3:.1f}] mm",
+            "fork_length (steering-axis point to axle, along the axis)": f"{self.fork_length * 1e3:.1f} mm",
             "mass": f"{self.mass:.1f} kg",
             "centre_of_mass": f"{(x - rear_contact) * 1e3:.1f} mm ahead of the rear contact, {z * 1e3:.1f} mm up",
             "front_static_load_share": f"{(x - rear_contact) / self.wheelbase:.3f}",

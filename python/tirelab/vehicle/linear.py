@@ -42,7 +42,6 @@ CONTACT_MODE_RATE = 1e4
 #: large step keeps the round-off of the creep forces out).
 POSITION_STEP = 1e-7
 VELOCITY_STEP = 1e-4
-LATERAL = ("roll", "steer", "y", "roll", "yaw", "steer")
 
 
 def straight_running(mb: Multibody, speed: float, stiffness: float) -> tuple[np.ndarray, np.ndarray]:

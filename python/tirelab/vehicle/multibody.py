@@ -125,7 +125,7 @@ def wheels_config(bike: Bike, model, contact: core.RigidRolling) -> core.WheelsC
 class Multibody:
     """A bike's MuJoCo model and data; with `contact`, the road acts on its
     wheels through the rigid rolling law (`apply_road`; a ride puts tires
-    there instead, `ride.py`). Degrees of freedom
+    there instead, `rides.py`). Degrees of freedom
     by name in `dof` (the free joint's are x, y, z, roll, pitch, yaw: linear
     velocity in the world frame, angular in the rear frame's)."""
 

@@ -190,7 +190,7 @@ def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:
 
 
 def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGains, t_air: float, t_track: float,
-            record_interval: float) -> core.BikeConfig:
+            record_interval: float, road_grip: float = 1.0) -> core.BikeConfig:
     from .multibody import wheels_config
 
     s, m = bike.spec, mb.model
@@ -210,7 +210,7 @@ def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGain
         aero=core.AeroConfig(drag_area=a.drag_area, lift_area=a.lift_area, air_density=AIR_DENSITY,
                              centre_of_pressure=[a.centre_of_pressure[0], 0.0, a.centre_of_pressure[1]]),
         path=core.Path(ds=maneuver.ds, x=maneuver.x.tolist(), y=maneuver.y.tolist(), speed=maneuver.speed.tolist()),
-        gains=gains, t_air=t_air, t_track=t_track, gravity=GRAVITY, crash_roll=CRASH_ROLL,
+        gains=gains, t_air=t_air, t_track=t_track, road_grip=road_grip, gravity=GRAVITY, crash_roll=CRASH_ROLL,
         max_path_error=MAX_PATH_ERROR, record_interval=record_interval,
     )
 
@@ -249,10 +249,12 @@ def _vertical_stiffness(tire) -> float:
 def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_interval: Quantity = "10 ms",
          duration: Quantity | None = None, t_air: Quantity = "25 degC", t_track: Quantity = "35 degC",
          initial_temperature: Quantity | None = None, ribs: int | None = None, thermal_dt: Quantity = "0.1 s",
-         gains: dict | None = None, progress=None) -> RideResult:
+         gains: dict | None = None, road_grip: float = 1.0, progress=None) -> RideResult:
     """Rides `bike` through `maneuver`: until the path ends, `duration`
     passes, or the rider crashes (a result: `crashed`, not an error).
-    `progress(t, total)` is called about every simulated second."""
+    `road_grip` multiplies the tires' friction (1: the road their data are
+    for; a wet or dusty road less). `progress(t, total)` is called about
+    every simulated second."""
     import time as clock
 
     import mujoco
@@ -269,7 +271,9 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     mb = Multibody(bike, timestep=h, energy=True)
     configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, t0_tire, MECHANICS_DT)
                for end in ("front", "rear")]
-    cfg = _config(bike, mb, maneuver, _gains(bike, gains), ta, tt, rec)
+    if not (isinstance(road_grip, (int, float)) and math.isfinite(road_grip) and 0 < road_grip <= 2):
+        raise ParameterError(f"ride: road_grip = {road_grip!r}: a factor above 0 and at most 2")
+    cfg = _config(bike, mb, maneuver, _gains(bike, gains), ta, tt, rec, float(road_grip))
     try:
         stepper = _core.BikeStepper(cfg.to_json(), configs[0][1], configs[0][2], configs[1][1], configs[1][2], 0.0)
     except ValueError as e:
@@ -285,6 +289,7 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     per_second = max(1, int(round(1.0 / h)))
     crash = None
     start = clock.perf_counter()
+    bad_qacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
     for k in range(n):
         step1(m, d)
         crash = step(xpos, xmat, xipos, cvel, subtree, qpos, qvel, qfrc, xfrc, h)
@@ -292,10 +297,13 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
             break
         step2(m, d)
         if k % 100 == 0:
+            if d.warning[bad_qacc].number > 0:  # MuJoCo reset a diverged state
+                crash = (stepper.time, "the multibody diverged (MuJoCo reset its state)")
+                break
             if stepper.finished:
                 break
-            if progress is not None and k % per_second == 0:
-                progress(k * h, total)
+        if progress is not None and k % per_second == 0:
+            progress(k * h, total)
     wall = clock.perf_counter() - start
     vehicle_raw, front_raw, rear_raw = stepper.records()
     vehicle = pd.DataFrame(vehicle_raw.reshape(-1, len(VEHICLE_CHANNELS)), columns=list(VEHICLE_CHANNELS)).set_index("t")

@@ -96,6 +96,8 @@ pub struct TireComponent {
     scratch: Outputs,
     /// The wheel's spin about the road normal over the present step, when the caller gives it.
     normal_spin: Option<f64>,
+    /// The road's grip factor on the compound's.
+    road_grip: f64,
     output: TireOutput,
     step_output: TireOutput,
 }
@@ -134,6 +136,7 @@ impl TireComponent {
             thermal_steps: 0,
             scratch,
             normal_spin: None,
+            road_grip: 1.0,
             output: TireOutput::default(),
             step_output: TireOutput::default(),
         };
@@ -191,10 +194,21 @@ impl TireComponent {
     }
 
     fn grip_factor(&self, slide_speed: f64) -> f64 {
-        match (&self.grip, self.coupled) {
+        let compound = match (&self.grip, self.coupled) {
             (Some(g), true) => g.factor(self.t_grip, slide_speed),
             _ => 1.0,
+        };
+        compound * self.road_grip
+    }
+
+    /// The road's grip factor (1: the road the tire's data are for), on the
+    /// compound's; it holds until changed.
+    pub fn set_road_grip(&mut self, factor: f64) -> Result<(), ConfigError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(ConfigError::new("road_grip", "must be finite and positive"));
         }
+        self.road_grip = factor;
+        Ok(())
     }
 
     /// Advances the tire by `dt` at the wheel state `w` (held over the step).

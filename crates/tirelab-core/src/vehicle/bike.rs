@@ -69,9 +69,11 @@ pub struct BikeConfig {
     pub aero: AeroConfig,
     pub path: Path,
     pub gains: RiderGains,
-    /// Air and track temperatures, K.
+    /// Air and track temperatures, K, and the road's grip factor (1: the
+    /// road the tires' data are for).
     pub t_air: f64,
     pub t_track: f64,
+    pub road_grip: f64,
     pub gravity: f64,
     /// A roll beyond this is a crash, rad; so is a path error beyond max_path_error, m.
     pub crash_roll: f64,
@@ -240,7 +242,9 @@ pub struct BikeModel {
 impl BikeModel {
     pub const TIRE_CHANNELS: usize = N_WHEEL + N_TIRE;
 
-    pub fn new(cfg: BikeConfig, front: TireComponent, rear: TireComponent) -> Result<Self, ConfigError> {
+    pub fn new(cfg: BikeConfig, mut front: TireComponent, mut rear: TireComponent) -> Result<Self, ConfigError> {
+        front.set_road_grip(cfg.road_grip).map_err(|e| ConfigError::new("bike.road_grip", &e.message))?;
+        rear.set_road_grip(cfg.road_grip).map_err(|e| ConfigError::new("bike.road_grip", &e.message))?;
         let positive = [
             ("drive.gearbox_sprocket_radius", cfg.drive.gearbox_sprocket_radius),
             ("drive.rear_sprocket_radius", cfg.drive.rear_sprocket_radius),
@@ -298,6 +302,16 @@ impl BikeModel {
 
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The number of bodies, degrees of freedom and qpos entries the
+    /// model's arrays must have at least (the largest indices it reads, plus one).
+    pub fn extent(&self) -> (usize, usize, usize) {
+        let c = &self.cfg;
+        let bodies = [c.rear_frame_body, self.front.wheel.link.body, self.rear.wheel.link.body].into_iter().max().unwrap_or(0);
+        let dofs = [c.steer_dof, c.fork_dof, c.swingarm_dof, self.front.wheel.link.spin_dof, self.rear.wheel.link.spin_dof].into_iter().max().unwrap_or(0);
+        let qpos = [c.steer_qpos, c.fork_qpos, c.swingarm_qpos].into_iter().max().unwrap_or(0);
+        (bodies + 1, dofs + 1, qpos + 1)
     }
 
     pub fn crash(&self) -> Option<&Crash> {
@@ -359,6 +373,10 @@ impl BikeModel {
     /// `xfrc_applied` (the rows and entries it owns are overwritten).
     pub fn step(&mut self, s: &BodyStates, qpos: &[f64], qfrc_applied: &mut [f64], xfrc_applied: &mut [f64], dt: f64) -> Result<Option<&Crash>, StepError> {
         if self.crash.is_some() {
+            return Ok(self.crash.as_ref());
+        }
+        if s.qvel.iter().chain(s.xpos.iter()).any(|v| !v.is_finite()) {
+            self.crash = Some(Crash { t: self.time, reason: "the multibody state is no longer finite (it diverged)".into() });
             return Ok(self.crash.as_ref());
         }
         let start = std::time::Instant::now();
@@ -567,10 +585,12 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result
     let none = Wrench { body, ..Default::default() };
     let wrenches = match (&c, fz > 0.0) {
         (Some(c), true) => {
-            // Fz and Fy at the contact point; Fx at the slip point, raised
-            // from it in the wheel plane to the rolling radius: the point whose
-            // velocity is the longitudinal slip velocity vx - omega Re
-            // (Pacejka 2012, sec. 2.2), so that the work of Fx is the slip's.
+            // Fz and Fy at the contact point; Fx at the slip point, moved from
+            // it along the wheel's radial direction to the rolling radius from
+            // the axle (Re exceeds the loaded radius: a little below the
+            // road): the point whose velocity is the longitudinal slip velocity
+            // vx - omega Re (Pacejka 2012, sec. 2.2), so that the work of Fx is
+            // the slip's.
             let depth: f64 = (0..3).map(|i| (c.point[i] - pose.centre[i]) * c.radial[i]).sum();
             let slip_point: Vec3 = std::array::from_fn(|i| c.point[i] - (depth - w.rolling_radius) * c.radial[i]);
             let fx = Wrench::at_point(s, body, std::array::from_fn(|i| o.fx * c.x[i]), slip_point);

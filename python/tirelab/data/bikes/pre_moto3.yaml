@@ -76,12 +76,10 @@ bodies:
 rider:
   source: >-
     assumption: a 65 kg rider in a racing crouch (the paper does not give the
-    rider); upper body leaning about an axis at seat height
+    rider), fixed to the frame
   mass: 65 kg
   com: [80 mm, 850 mm]
   inertia: {xx: 4.0 kg*m^2, yy: 4.5 kg*m^2, zz: 1.5 kg*m^2, xz: -1.0 kg*m^2}
-  lean_axis_height: 650 mm
-  max_lean: 30 deg
 
 suspension:
   front:
