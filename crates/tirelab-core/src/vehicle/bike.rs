@@ -438,32 +438,7 @@ impl BikeModel {
     /// to the gearbox sprocket's: on the rear wheel at the one, on the
     /// frame at the other.
     fn drive(&self, s: &BodyStates) -> [Wrench; 2] {
-        let rear = self.rear.wheel.link.body;
-        let frame = self.cfg.rear_frame_body;
-        if self.drive_torque == 0.0 {
-            return [Wrench { body: rear, ..Default::default() }, Wrench { body: frame, ..Default::default() }];
-        }
-        let d = &self.cfg.drive;
-        let axle = [s.xpos[3 * rear], s.xpos[3 * rear + 1], s.xpos[3 * rear + 2]];
-        let m = &s.xmat[9 * frame..9 * frame + 9];
-        let g = d.gearbox_sprocket_centre;
-        let fp = [s.xpos[3 * frame], s.xpos[3 * frame + 1], s.xpos[3 * frame + 2]];
-        let gear: Vec3 = std::array::from_fn(|i| fp[i] + m[3 * i] * g[0] + m[3 * i + 1] * g[1] + m[3 * i + 2] * g[2]);
-        let left = [m[1], m[4], m[7]];
-        let dv: Vec3 = std::array::from_fn(|i| gear[i] - axle[i]);
-        let dist = norm(dv);
-        let u: Vec3 = std::array::from_fn(|i| dv[i] / dist);
-        let up = cross(u, left);
-        let sin_b = ((d.rear_sprocket_radius - d.gearbox_sprocket_radius) / dist).clamp(-1.0, 1.0);
-        let cos_b = (1.0 - sin_b * sin_b).sqrt();
-        let n: Vec3 = std::array::from_fn(|i| cos_b * up[i] + sin_b * u[i]);
-        let t1: Vec3 = std::array::from_fn(|i| axle[i] + d.rear_sprocket_radius * n[i]);
-        let t2: Vec3 = std::array::from_fn(|i| gear[i] + d.gearbox_sprocket_radius * n[i]);
-        let run: Vec3 = std::array::from_fn(|i| t2[i] - t1[i]);
-        let len = norm(run);
-        let tension = self.drive_torque / d.rear_sprocket_radius;
-        let f: Vec3 = std::array::from_fn(|i| tension * run[i] / len);
-        [Wrench::at_point(s, rear, f, t1), Wrench::at_point(s, frame, [-f[0], -f[1], -f[2]], t2)]
+        chain_pull(s, self.rear.wheel.link.body, self.cfg.rear_frame_body, &self.cfg.drive, self.drive_torque)
     }
 
     fn aero(&self, s: &BodyStates) -> Wrench {
@@ -604,10 +579,79 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result
     Ok((c, wrenches))
 }
 
+/// The chain's pull for a drive torque `torque` at the rear wheel, along
+/// its upper run: the common tangent over the rear sprocket (on the axle of
+/// body `rear`) and the gearbox sprocket (a point of body `frame`), tension
+/// `torque / r_rear`, on the wheel at the one tangent point and on the frame
+/// at the other.
+fn chain_pull(s: &BodyStates, rear: usize, frame: usize, d: &DriveConfig, torque: f64) -> [Wrench; 2] {
+    if torque == 0.0 {
+        return [Wrench { body: rear, ..Default::default() }, Wrench { body: frame, ..Default::default() }];
+    }
+    let axle = [s.xpos[3 * rear], s.xpos[3 * rear + 1], s.xpos[3 * rear + 2]];
+    let m = &s.xmat[9 * frame..9 * frame + 9];
+    let g = d.gearbox_sprocket_centre;
+    let fp = [s.xpos[3 * frame], s.xpos[3 * frame + 1], s.xpos[3 * frame + 2]];
+    let gear: Vec3 = std::array::from_fn(|i| fp[i] + m[3 * i] * g[0] + m[3 * i + 1] * g[1] + m[3 * i + 2] * g[2]);
+    let left = [m[1], m[4], m[7]];
+    let dv: Vec3 = std::array::from_fn(|i| gear[i] - axle[i]);
+    let dist = norm(dv);
+    let u: Vec3 = std::array::from_fn(|i| dv[i] / dist);
+    let up = cross(u, left);
+    // The tangent's normal n: d.n = r_rear - r_gear, so that both circles touch the line.
+    let sin_b = ((d.rear_sprocket_radius - d.gearbox_sprocket_radius) / dist).clamp(-1.0, 1.0);
+    let cos_b = (1.0 - sin_b * sin_b).sqrt();
+    let n: Vec3 = std::array::from_fn(|i| cos_b * up[i] + sin_b * u[i]);
+    let t1: Vec3 = std::array::from_fn(|i| axle[i] + d.rear_sprocket_radius * n[i]);
+    let t2: Vec3 = std::array::from_fn(|i| gear[i] + d.gearbox_sprocket_radius * n[i]);
+    let run: Vec3 = std::array::from_fn(|i| t2[i] - t1[i]);
+    let len = norm(run);
+    let tension = torque / d.rear_sprocket_radius;
+    let f: Vec3 = std::array::from_fn(|i| tension * run[i] / len);
+    [Wrench::at_point(s, rear, f, t1), Wrench::at_point(s, frame, [-f[0], -f[1], -f[2]], t2)]
+}
+
 fn norm(a: Vec3) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 fn cross(a: Vec3, b: Vec3) -> Vec3 {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A frame at the origin (world axes), the rear axle 0.5 m behind and
+    /// 0.1 m below the gearbox sprocket: the pull lies along a line tangent
+    /// to both sprockets, above them, pulling the wheel's top forward: the
+    /// torque about the axle is the drive torque about +y (rolling forward),
+    /// and the frame gets the opposite force.
+    #[test]
+    fn the_chain_pulls_along_the_upper_tangent_and_drives_the_wheel_forward() {
+        let xpos = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.5, 0.0, 0.3];
+        let eye = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let xmat: Vec<f64> = eye.iter().chain(&eye).chain(&eye).copied().collect();
+        let s = BodyStates { xpos: &xpos, xmat: &xmat, xipos: &xpos, cvel: &[0.0; 18], root_com: [0.0; 3], qvel: &[] };
+        let d = DriveConfig { gearbox_sprocket_centre: [0.0, 0.0, 0.4], gearbox_sprocket_radius: 0.035, rear_sprocket_radius: 0.11, max_wheel_torque: 600.0 };
+        let [wheel, frame] = chain_pull(&s, 2, 1, &d, 300.0);
+        let f = wheel.force;
+        assert!((norm(f) - 300.0 / 0.11).abs() < 1e-9, "{f:?}");
+        assert!(f[0] > 0.0 && f[1] == 0.0, "forward, in the bike's plane: {f:?}");
+        // Tangent to both circles: each centre is its radius from the line.
+        let dir: Vec3 = std::array::from_fn(|i| f[i] / norm(f));
+        let dist = |c: Vec3, p: Vec3| norm(cross(dir, std::array::from_fn(|i| c[i] - p[i])));
+        // A point of the line: the foot of the perpendicular from the axle
+        // (the wheel's centre of mass), which the torque about it locates.
+        let axle = [-0.5, 0.0, 0.3];
+        let foot = cross(dir, wheel.torque);
+        let tangent: Vec3 = std::array::from_fn(|i| axle[i] + foot[i] / norm(f));
+        assert!((dist(axle, tangent) - 0.11).abs() < 1e-12);
+        assert!((dist([0.0, 0.0, 0.4], tangent) - 0.035).abs() < 1e-12);
+        // The torque about the axle: +300 about y, the wheel driven forward.
+        assert!((wheel.torque[1] - 300.0).abs() < 1e-9 && wheel.torque[0].abs() < 1e-12 && wheel.torque[2].abs() < 1e-12, "{:?}", wheel.torque);
+        assert_eq!(frame.force, [-f[0], -f[1], -f[2]]);
+        assert_eq!(chain_pull(&s, 2, 1, &d, 0.0)[0].force, [0.0; 3]);
+    }
 }
