@@ -35,6 +35,9 @@ MAX_PATH_ERROR = 5.0
 
 
 VEHICLE_CHANNELS: tuple[str, ...] = tuple(_core.VEHICLE_CHANNELS)
+#: SI units of the wheel state a tire saw.
+WHEEL_UNITS = {"Fz": "N", "vx": "m/s", "slip_ratio": "-", "slip_angle": "rad", "camber": "rad", "T_air": "K",
+               "T_track": "K"}
 TIRE_CHANNELS: tuple[str, ...] = (*_core.WHEEL_INPUTS, *_core.TIRE_OUTPUTS)
 
 
@@ -58,11 +61,17 @@ class RideTire:
 
     @cached_property
     def channels(self) -> pd.DataFrame:
-        return self.table[list(_core.WHEEL_INPUTS)]
+        df = self.table[list(_core.WHEEL_INPUTS)].copy()
+        df.attrs["units"] = dict(WHEEL_UNITS)
+        return df
 
     @cached_property
     def forces(self) -> pd.DataFrame:
-        return self.table[list(_core.TIRE_OUTPUTS)]
+        from ..thermal import OUTPUT_UNITS
+
+        df = self.table[list(_core.TIRE_OUTPUTS)].copy()
+        df.attrs["units"] = {c: OUTPUT_UNITS[c] for c in df.columns}
+        return df
 
 
 @dataclass
