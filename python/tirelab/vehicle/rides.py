@@ -162,6 +162,12 @@ _FILE_UNITS = {
 }
 
 
+def _si_unit(column: str) -> str:
+    """The SI unit of a vehicle channel (as held in memory)."""
+    unit = _FILE_UNITS.get(column, _unit_of(column))[0]
+    return {"deg": "rad", "deg/s": "rad/s", "mm": "m"}.get(unit, unit)
+
+
 def _unit_of(column: str) -> tuple[str, float, float]:
     if column.startswith("T_"):
         return ("degC", 1.0, -273.15)
@@ -321,6 +327,7 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     sus, sv = bike.spec.suspension, bike.side_view
     vehicle["fork_travel"] += sus.front.reference_stroke
     vehicle["rear_travel"] = vehicle["swingarm_angle"] * float(sv.pivot[0] - sv.rear_axle[0]) + sus.rear.reference_stroke
+    vehicle.attrs["units"] = {c: _si_unit(c) for c in vehicle.columns}
     tires = [RideTire(pd.DataFrame(raw.reshape(-1, len(TIRE_CHANNELS)), columns=list(TIRE_CHANNELS),
                                    index=vehicle.index)) for raw in (front_raw, rear_raw)]
     dissipated = {e: stepper.dissipated_energy(e) for e in ("front", "rear")}
