@@ -616,6 +616,61 @@ mod tests {
         }
     }
 
+    /// The inner air exchanges heat with the liner only: modelled, its own
+    /// energy m cv (T_air - T_air0) is minus the inside convection booked to
+    /// the tire; held, that flow comes from outside the system and the
+    /// tire's stored energy balances with it. The air starts 35 K warmer than
+    /// the band, on 48 columns whose liner nodes warm unlike the nodes above.
+    #[test]
+    fn the_inner_air_gains_what_the_liner_gives_it() {
+        for fixed in [false, true] {
+            let mut cfg = config(4, 12, 0.01);
+            cfg.inner_air.fixed_temperature = fixed;
+            cfg.initial_air_temperature = 293.15 + 35.0;
+            let mut m = ThermalModel::new(cfg, 0.0).unwrap();
+            for _ in 0..100 {
+                m.step(&LEANING).unwrap();
+            }
+            let e = m.energy();
+            let inside = e.flows[HeatFlow::InsideConvection];
+            assert!(inside > 1.0, "fixed {fixed}: {e:?}");
+            if fixed {
+                assert_eq!(m.inner_air_temperature(), 293.15 + 35.0);
+            } else {
+                let air = m.air_mass * CV_AIR * (m.inner_air_temperature() - (293.15 + 35.0));
+                assert!((air + inside).abs() < 1e-9 * inside, "{air} vs {inside}");
+            }
+            let scale: f64 = HeatFlow::ALL.iter().map(|f| e.flows[*f].abs()).sum();
+            assert!(e.residual.abs() < 1e-10 * scale, "fixed {fixed}: {e:?}");
+        }
+    }
+
+    /// A rectangular footprint (area = length x width) standing over whole
+    /// sectors covers the middle columns entirely: there the air has no
+    /// surface to reach, and without road conduction nothing leaves the
+    /// surface, so all the friction heat entering there reaches the node and
+    /// energy balances (a share of it left out would be lost from the books).
+    #[test]
+    fn friction_under_a_covered_cell_without_road_conduction_all_enters() {
+        let mut cfg = config(6, 24, 0.1);
+        cfg.patch = PatchModel::Map {
+            fz: vec![1000.0], pressure: vec![0.0], camber: vec![0.0], length: vec![0.2], width: vec![0.12],
+            area: vec![0.2 * 0.12], y_centre: vec![0.0], clamp: true,
+        };
+        cfg.road_conduction = None;
+        cfg.outside_convection = Some(OutsideConvection::Constant { h: 40.0 });
+        let mut m = ThermalModel::new(cfg, 0.0).unwrap();
+        let u = Sample { omega: 0.0, camber: 0.0, ..LEANING };
+        for _ in 0..50 {
+            m.step_with(&u, Some(MechanicsHeat { sliding: 800.0, tread: 0.0 })).unwrap();
+        }
+        // (sector 0, 0 to 2 pi R0 / 24 = 0.079 m, lies inside the patch's -0.1 to 0.1 m; the middle ribs, 0.03 m each, inside its width)
+        let e = m.energy();
+        assert!((e.flows[HeatFlow::Friction] - 0.7 * 800.0 * 5.0).abs() < 1e-9 * 2800.0, "{e:?}");
+        let scale: f64 = HeatFlow::ALL.iter().map(|f| e.flows[*f].abs()).sum();
+        assert!(e.residual.abs() < 1e-10 * scale, "{e:?}");
+    }
+
     /// A one-cell slab of two materials (k and 3k), constant properties:
     /// friction flux, road and air on the top face, inner air held through
     /// h_in. The steady profile is piecewise linear, which finite volumes with
