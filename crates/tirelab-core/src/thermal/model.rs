@@ -833,13 +833,23 @@ mod tests {
     /// amplitude by exactly (1 + dt (l_y + l_x)) / (1 - dt l_z) per step.
     #[test]
     fn a_conduction_eigenmode_decays_at_the_discrete_rates() {
-        let (ribs, sectors, dt) = (4, 6, 100.0);
+        // (one lateral cell too: no lateral face, the circumferential and radial operators alone)
+        for (ribs, modes) in [
+            (4, vec![(1, 1, 1), (3, 2, 5), (0, 1, 0), (2, 0, 0), (0, 3, 0), (0, 0, 11)]),
+            (1, vec![(0, 1, 1), (0, 2, 5), (0, 3, 0), (0, 1, 11)]),
+        ] {
+            eigenmodes_decay_at_the_discrete_rates(ribs, &modes);
+        }
+    }
+
+    fn eigenmodes_decay_at_the_discrete_rates(ribs: usize, modes: &[(usize, usize, usize)]) {
+        let (sectors, dt) = (6, 100.0);
         let mut m = ThermalModel::new(insulated(ribs, sectors, dt), 0.0).unwrap();
         let (ny, ns, nz) = (m.ny, m.ns, m.nz);
-        assert_eq!((ny, ns, nz), (4, 6, 12));
+        assert_eq!((ny, ns, nz), (ribs, 6, 12));
         let alpha = 0.3 / (1150.0 * 1400.0);
-        let (dy, dx, dz) = (0.18 / 4.0, 2.0 * PI * 0.3 / 6.0, 0.0015 / 2.0);
-        for (my, mx, mz) in [(1, 1, 1), (3, 2, 5), (0, 1, 0), (2, 0, 0), (0, 3, 0), (0, 0, 11)] {
+        let (dy, dx, dz) = (0.18 / ribs as f64, 2.0 * PI * 0.3 / 6.0, 0.0015 / 2.0);
+        for &(my, mx, mz) in modes {
             let mode = |j: usize, s: usize, k: usize| {
                 (PI * my as f64 * (j as f64 + 0.5) / ny as f64).cos()
                     * (2.0 * PI * mx as f64 * s as f64 / ns as f64).cos()
@@ -908,7 +918,8 @@ mod tests {
     /// A uniform rise dT of a band of constant rho c stores rho c V dT, with
     /// V = 2 pi R0 W (total thickness), plus m cv dT_air for a modelled inner
     /// air of mass p V / (R T) at its set point; whose pressure follows the
-    /// ideal gas at constant volume.
+    /// ideal gas at constant volume. Set by hand, with no heat flow booked,
+    /// the rise is all energy residual.
     #[test]
     fn stored_energy_and_air_pressure_follow_from_the_volumes_and_the_ideal_gas() {
         for fixed in [false, true] {
@@ -927,6 +938,8 @@ mod tests {
             let exact = 1150.0 * 1400.0 * volume * dt_band + if fixed { 0.0 } else { air_mass * 718.0 * dt_air };
             let stored = m.energy().stored;
             assert!((stored - exact).abs() < 1e-9 * exact, "fixed air {fixed}: {stored} vs {exact}");
+            // No heat has flowed in: all of that change is unaccounted for.
+            assert!((m.energy_residual() - exact).abs() < 1e-9 * exact, "fixed air {fixed}: {} vs {exact}", m.energy_residual());
         }
     }
 
@@ -1100,6 +1113,35 @@ mod tests {
                     assert!((got - exact).abs() < 1e-6 * tread * dt, "omega {omega} step {step} sector {s}: {got} vs {exact}");
                 }
             }
+        }
+    }
+
+    /// A footprint longer than half the circumference is held at half of it
+    /// (the solver's cap, within which the sector overlaps sum every image
+    /// of the patch; a real footprint is far shorter): standing
+    /// over the start of sector 0 on 12 sectors it covers sectors 9 to 2,
+    /// a quarter turn either side, and a volume source heats those six alike
+    /// (1/6 each) and nothing else; the reported length is c/2, the area the
+    /// footprint's.
+    #[test]
+    fn a_footprint_longer_than_half_the_circumference_is_held_at_half_of_it() {
+        let mut cfg = insulated(1, 12, 0.1);
+        for l in cfg.layers.iter_mut() {
+            l.material.conductivity.value = vec![1e-9];
+        }
+        cfg.patch = PatchModel::Map {
+            fz: vec![1000.0], pressure: vec![0.0], camber: vec![0.0], length: vec![1.2], width: vec![0.18],
+            area: vec![0.1], y_centre: vec![0.0], clamp: true,
+        };
+        let mut m = ThermalModel::new(cfg, 0.0).unwrap();
+        let (c, tread, dt) = (2.0 * PI * 0.3, 600.0, 0.1);
+        let h0 = m.h.clone();
+        m.step_with(&Sample { omega: 0.0, camber: 0.0, ..LEANING }, Some(MechanicsHeat { sliding: 0.0, tread })).unwrap();
+        assert!((m.last_patch[0] - 0.5 * c).abs() < 1e-12 && (m.last_patch[2] - 0.1).abs() < 1e-12, "{:?}", m.last_patch);
+        for s in 0..12 {
+            let got: f64 = (0..m.nz).map(|k| { let i = m.idx(0, s, k); (m.h[i] - h0[i]) * m.col_area[s] * m.dz[k] }).sum();
+            let exact = if !(3..9).contains(&s) { tread * dt / 6.0 } else { 0.0 };
+            assert!((got - exact).abs() < 1e-9 * tread * dt, "sector {s}: {got} vs {exact}");
         }
     }
 
