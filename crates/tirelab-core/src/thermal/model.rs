@@ -982,7 +982,8 @@ mod tests {
     /// of the layer's thickness, plus the tread hysteresis over the three
     /// tread layers by thickness, times its lateral cell's share of the
     /// elliptic footprint, integrated here by the midpoint rule over the
-    /// chord sqrt(1 - u^2) of the cell's strip.
+    /// chord sqrt(1 - u^2) of the cell's strip. The band, insulated, keeps
+    /// all of that heat, and books none to its faces.
     #[test]
     fn volume_sources_go_where_the_layer_weights_and_the_footprint_put_them() {
         let mut cfg = insulated(6, 1, 0.1);
@@ -1033,6 +1034,13 @@ mod tests {
                     assert!((got - exact).abs() < 1e-5 * (sel + tread) * 0.1, "camber {camber} cell {j} node {k}: {got} vs {exact}");
                 }
             }
+            // The band is insulated: it keeps all of the sources' heat, and no heat crosses its faces.
+            let e = m.energy();
+            let exchanges = [HeatFlow::RoadConduction, HeatFlow::OutsideConvection, HeatFlow::InsideConvection].map(|f| e.flows[f]);
+            assert_eq!(exchanges, [0.0; 3], "camber {camber}: {e:?}");
+            let booked = [e.flows[HeatFlow::StrainEnergyLoss], e.flows[HeatFlow::TreadHysteresis]];
+            assert!((booked[0] - sel * 0.1).abs() < 1e-9 * sel && (booked[1] - tread * 0.1).abs() < 1e-9 * tread, "camber {camber}: {e:?}");
+            assert!((e.stored - (sel + tread) * 0.1).abs() < 1e-9 * (sel + tread), "camber {camber}: {e:?}");
         }
     }
 
