@@ -768,6 +768,28 @@ mod tests {
         }
     }
 
+    /// At a crawl (a passage of 100 s) a slip angle set on a rolling patch
+    /// builds its side force over the distance rolled, not at once: after a
+    /// step that rolls d = 0.1 mm, far below the patch length 2a, every
+    /// bristle tip has stuck while its base moved d tan(alpha) sideways, so
+    /// Fy = -k1 (2a 2b) tan(alpha) d (-0.16 N; the steady force is about 250
+    /// times that), and Mz = Fy (-d), the bristles' mean position having
+    /// rolled back by d. (The patch is first filled by rolling it 0.2 m at
+    /// 20 m/s without slip: a new brush's bristles enter as it rolls.)
+    #[test]
+    fn a_slip_angle_at_a_crawl_builds_the_force_over_the_distance_rolled() {
+        let (vx, dt, alpha) = (1e-3, 0.1, 0.01f64);
+        let mut m = elastic(80, 1.2);
+        let u = BrushInput { fz: 2000.0, vx: 20.0, a: 0.05, b: 0.04, radius: 0.3, grip: 1.0, ..Default::default() };
+        m.step(&u, 0.01);
+        assert_eq!(m.rows[0].len(), 80);
+        let o = m.step(&BrushInput { alpha, vx, ..u }, dt);
+        let d = vx * dt;
+        let exact = -2.0e7 * (0.1 * 0.08) * alpha.tan() * d;
+        assert!((o.fy - exact).abs() < 1e-9 * exact.abs(), "{} vs {exact}", o.fy);
+        assert!((o.mz + exact * d).abs() < 1e-6 * exact.abs() * 0.05 && o.fx == 0.0 && o.sliding_share == 0.0, "{o:?}");
+    }
+
     /// A bristle over a texture's valley leaves the road and springs back,
     /// but keeps its place in the patch: the bristles stay an even lattice
     /// of spacing 2a/N, whatever the road under them.
