@@ -654,11 +654,30 @@ mod tests {
         for _ in 0..5 {
             used.step(&u, 0.002);
         }
-        let off = used.step(&BrushInput { fz: 0.0, ..u }, 0.002);
-        assert_eq!(off.as_array(), [0.0; 7]);
-        let again = used.step(&u, 0.001);
-        let fresh = elastic(100, 1.2).step(&u, 0.001);
-        assert_eq!(again.as_array(), fresh.as_array());
+        // (unloaded, or a patch of no length or no width: the same)
+        for off_road in [BrushInput { fz: 0.0, ..u }, BrushInput { a: 0.0, ..u }, BrushInput { b: 0.0, ..u }] {
+            let off = used.step(&off_road, 0.002);
+            assert_eq!(off.as_array(), [0.0; 7]);
+            let again = used.step(&u, 0.001);
+            let fresh = elastic(100, 1.2).step(&u, 0.001);
+            assert_eq!(again.as_array(), fresh.as_array(), "{off_road:?}");
+        }
+    }
+
+    /// The road under the patch is where the wheel has travelled: after
+    /// short steps, a long one (taken as a transient and a steady passage),
+    /// and steps off the road, the road coordinate of the patch centre is
+    /// the sum of vx dt.
+    #[test]
+    fn the_road_under_the_patch_is_where_the_wheel_has_travelled() {
+        let t = Texture { spacing: 0.003, heights: vec![vec![1e-4, -1e-4, 2e-4, 0.0, -2e-4]], wavelength: 0.01 };
+        let mut m = brush(1, Some(t));
+        let mut travelled = 0.0;
+        for (vx, fz, dt) in [(20.0, 2000.0, 0.002), (20.0, 2000.0, 0.05), (15.0, 0.0, 0.01), (3.0, 2000.0, 0.2), (10.0, 2000.0, 0.003)] {
+            m.step(&BrushInput { vx, fz, ..COMBINED }, dt);
+            travelled += vx * dt;
+            assert!((m.travelled - travelled).abs() < 1e-12 * 2.0, "{} vs {travelled}", m.travelled);
+        }
     }
 
     fn brush(rows: usize, texture: Option<Texture>) -> BrushModel {
