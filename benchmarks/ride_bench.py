@@ -17,7 +17,6 @@ import resource
 import time
 
 import mujoco
-import numpy as np
 
 from tirelab import _core
 from tirelab.coupled import MECHANICS_DT, _component_configs

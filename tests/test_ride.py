@@ -1,7 +1,6 @@
 """Riding the Pre-Moto3: maneuvers built and ridden, what the result holds,
 a crash as a result, a wheel in the air as a normal case, and bad input."""
 
-import math
 import re
 
 import numpy as np

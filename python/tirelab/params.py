@@ -47,6 +47,17 @@ Stiffness = Annotated[float, si_field("N/m"), Field(ge=0)]
 HeatTransfer = Annotated[float, si_field("W/(m^2*K)"), Field(ge=0)]
 Speed = Annotated[float, si_field("m/s"), Field(gt=0)]
 Source = Annotated[str, Field(min_length=3)]
+# Of the bikes (any sign where it says nothing).
+Distance = Annotated[float, si_field("m")]
+Point = tuple[Distance, Distance]
+NonNegativeLength = Annotated[float, si_field("m"), Field(ge=0)]
+Mass = Annotated[float, si_field("kg"), Field(gt=0)]
+MomentOfInertia = Annotated[float, si_field("kg*m^2")]
+LinearRate = Annotated[float, si_field("N/m"), Field(gt=0)]
+LinearDamping = Annotated[float, si_field("N*s/m"), Field(ge=0)]
+ForceValue = Annotated[float, si_field("N"), Field(ge=0)]
+Torque = Annotated[float, si_field("N*m"), Field(gt=0)]
+Area = Annotated[float, si_field("m^2"), Field(ge=0)]
 
 
 class Spec(BaseModel):

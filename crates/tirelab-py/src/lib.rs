@@ -648,11 +648,7 @@ impl TirePairStepper {
 
 impl TirePairStepper {
     fn which(&self, tire: &str) -> PyResult<&TireComponent> {
-        match tire {
-            "front" => Ok(&self.pair.front),
-            "rear" => Ok(&self.pair.rear),
-            _ => Err(value_error(format!("tire '{tire}': 'front' or 'rear'"))),
-        }
+        Ok(if is_rear(tire)? { &self.pair.rear } else { &self.pair.front })
     }
 }
 
@@ -671,6 +667,38 @@ fn rows<'a>(a: &'a PyReadonlyArray2<'_, f64>, name: &str, width: usize, min_rows
         return Err(value_error(format!("{name}: shape {shape:?}, expected at least {min_rows} rows of {width}")));
     }
     a.as_slice().map_err(|_| value_error(format!("{name}: not a C-contiguous array")))
+}
+
+/// MuJoCo's state arrays of at least `n` bodies, borrowed as the core reads
+/// them (the root's subtree centre of mass: row 1, the bike's free body).
+#[allow(clippy::too_many_arguments)]
+fn body_states<'a>(
+    xpos: &'a PyReadonlyArray2<'_, f64>,
+    xmat: &'a PyReadonlyArray2<'_, f64>,
+    xipos: &'a PyReadonlyArray2<'_, f64>,
+    cvel: &'a PyReadonlyArray2<'_, f64>,
+    subtree_com: &'a PyReadonlyArray2<'_, f64>,
+    qvel: &'a PyReadonlyArray1<'_, f64>,
+    n: usize,
+) -> PyResult<tirelab_core::vehicle::multibody::BodyStates<'a>> {
+    let c = rows(subtree_com, "subtree_com", 3, 2)?;
+    Ok(tirelab_core::vehicle::multibody::BodyStates {
+        xpos: rows(xpos, "xpos", 3, n)?,
+        xmat: rows(xmat, "xmat", 9, n)?,
+        xipos: rows(xipos, "xipos", 3, n)?,
+        cvel: rows(cvel, "cvel", 6, n)?,
+        root_com: [c[3], c[4], c[5]],
+        qvel: qvel.as_slice().map_err(|_| value_error("qvel: not a C-contiguous array"))?,
+    })
+}
+
+/// "front" or "rear": whether it is the rear.
+fn is_rear(tire: &str) -> PyResult<bool> {
+    match tire {
+        "front" => Ok(false),
+        "rear" => Ok(true),
+        _ => Err(value_error(format!("tire '{tire}': 'front' or 'rear'"))),
+    }
 }
 
 #[pymethods]
@@ -699,17 +727,7 @@ impl Wheels {
         use numpy::PyUntypedArrayMethods;
         let (body, dof) = self.wheels.extent();
         let n = body + 1;
-        let states = tirelab_core::vehicle::multibody::BodyStates {
-            xpos: rows(&xpos, "xpos", 3, n)?,
-            xmat: rows(&xmat, "xmat", 9, n)?,
-            xipos: rows(&xipos, "xipos", 3, n)?,
-            cvel: rows(&cvel, "cvel", 6, n)?,
-            root_com: {
-                let c = rows(&subtree_com, "subtree_com", 3, 2)?;
-                [c[3], c[4], c[5]]
-            },
-            qvel: qvel.as_slice().map_err(|_| value_error("qvel: not a C-contiguous array"))?,
-        };
+        let states = body_states(&xpos, &xmat, &xipos, &cvel, &subtree_com, &qvel, n)?;
         if states.qvel.len() <= dof {
             return Err(value_error(format!("qvel: {} entries, the wheels read entry {dof}", states.qvel.len())));
         }
@@ -758,17 +776,7 @@ impl BikeStepper {
         dt: f64,
     ) -> PyResult<Option<(f64, String)>> {
         let n = body_count(&xpos)?;
-        let states = tirelab_core::vehicle::multibody::BodyStates {
-            xpos: rows(&xpos, "xpos", 3, n)?,
-            xmat: rows(&xmat, "xmat", 9, n)?,
-            xipos: rows(&xipos, "xipos", 3, n)?,
-            cvel: rows(&cvel, "cvel", 6, n)?,
-            root_com: {
-                let c = rows(&subtree_com, "subtree_com", 3, 2)?;
-                [c[3], c[4], c[5]]
-            },
-            qvel: qvel.as_slice().map_err(|_| value_error("qvel: not a C-contiguous array"))?,
-        };
+        let states = body_states(&xpos, &xmat, &xipos, &cvel, &subtree_com, &qvel, n)?;
         let qpos = qpos.as_slice().map_err(|_| value_error("qpos: not a C-contiguous array"))?;
         let (bodies, dofs, qposes) = self.bike.extent();
         if n < bodies || states.qvel.len() < dofs || qpos.len() < qposes {
@@ -792,19 +800,14 @@ impl BikeStepper {
 
     /// The recorded channels: the vehicle's (VEHICLE_CHANNELS) and each
     /// tire's (RIDE_TIRE_CHANNELS), one row per record.
-    fn records<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn records<'py>(&self, py: Python<'py>) -> [Bound<'py, PyArray1<f64>>; 3] {
         let b = &self.bike;
-        (b.vehicle.clone().into_pyarray(py), b.tires[0].clone().into_pyarray(py), b.tires[1].clone().into_pyarray(py))
+        [&b.vehicle, &b.tires[0], &b.tires[1]].map(|r| r.clone().into_pyarray(py))
     }
 
     /// Cumulative energies of one tire ("front" or "rear"): dissipated by its mechanics, J.
     fn dissipated_energy<'py>(&self, py: Python<'py>, tire: &str) -> PyResult<Bound<'py, PyDict>> {
-        let rear = match tire {
-            "front" => false,
-            "rear" => true,
-            _ => return Err(value_error(format!("tire '{tire}': 'front' or 'rear'"))),
-        };
-        energies_dict(py, self.bike.tire(rear).dissipated_energy())
+        energies_dict(py, self.bike.tire(is_rear(tire)?).dissipated_energy())
     }
 
     #[getter]

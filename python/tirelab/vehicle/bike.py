@@ -26,19 +26,10 @@ import numpy as np
 from pydantic import Field, field_validator, model_validator
 
 from ..errors import ParameterError
-from ..params import Angle, Length, ParameterSet, Source, Spec, si_field
+from ..params import (Angle, Area, Distance, ForceValue, Length, LinearDamping, LinearRate, Mass, MomentOfInertia,
+                      NonNegativeLength, ParameterSet, Point, Source, Spec, Torque, si_field)
 from ..tire import Tire
 
-Distance = Annotated[float, si_field("m")]
-Mass = Annotated[float, si_field("kg"), Field(gt=0)]
-MomentOfInertia = Annotated[float, si_field("kg*m^2")]
-Point = tuple[Distance, Distance]
-NonNegativeLength = Annotated[float, si_field("m"), Field(ge=0)]
-LinearRate = Annotated[float, si_field("N/m"), Field(gt=0)]
-LinearDamping = Annotated[float, si_field("N*s/m"), Field(ge=0)]
-ForceValue = Annotated[float, si_field("N"), Field(ge=0)]
-Torque = Annotated[float, si_field("N*m"), Field(gt=0)]
-Area = Annotated[float, si_field("m^2"), Field(ge=0)]
 
 
 class Inertia(Spec):

@@ -164,8 +164,8 @@ impl Ledger {
     /// Closes the last step at the state it ended in.
     fn close(&mut self, s: &BodyStates) {
         let end = self.powers(s);
-        for i in 0..N_SOURCES {
-            self.work[i] += 0.5 * (self.power_at_start[i] + end[i]) * self.dt;
+        for ((w, start), end) in self.work.iter_mut().zip(self.power_at_start).zip(end) {
+            *w += 0.5 * (start + end) * self.dt;
         }
     }
 
