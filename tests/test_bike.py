@@ -3,6 +3,7 @@ MuJoCo model at rest, and the one-line errors of a bad bike file."""
 
 import math
 from pathlib import Path
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -40,6 +41,29 @@ def test_trail_and_wheelbase_follow_the_geometry():
         math.sqrt(0.526 ** 2 - drop ** 2) - math.sqrt(0.506 ** 2 - drop ** 2), abs=1e-12)
     assert fork.trail > base.trail and fork.wheelbase > base.wheelbase
     assert base.mass == pytest.approx(110 + 65)  # the paper's 110 kg bike and the assumed rider
+
+
+def test_the_upper_body_is_a_part_of_the_rider(tmp_path):
+    """Splitting the rider into a welded rest and a leaning upper body moves
+    no mass: the bike's mass, centre of mass and inertia about it are those
+    of the whole rider welded (parallel axes), to round-off."""
+    split = Bike.load("pre_moto3")
+    spec = yaml.safe_load(resources.files("tirelab").joinpath("data/bikes/pre_moto3.yaml").read_text())
+    del spec["rider"]["upper_body"]
+    path = tmp_path / "welded.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    welded = Bike.load(path)
+    assert welded.upper_body is None and split.upper_body.mass == pytest.approx(38.0)
+    assert split.mass == pytest.approx(welded.mass, rel=1e-15)
+    np.testing.assert_allclose(split.centre_of_mass, welded.centre_of_mass, rtol=0, atol=1e-15)
+
+    def inertia(bike):
+        c = np.array([bike.centre_of_mass[0], 0.0, bike.centre_of_mass[1]])
+        return sum(p.inertia + p.mass * ((p.com - c) @ (p.com - c) * np.eye(3) - np.outer(p.com - c, p.com - c))
+                   for p in bike.bodies().values())
+    np.testing.assert_allclose(inertia(split), inertia(welded), rtol=0, atol=1e-12)
+    rest = split.bodies()["rider"]
+    assert rest.mass == pytest.approx(27.0) and np.all(np.linalg.eigvalsh(rest.inertia) > 0)
 
 
 def test_a_full_bike_rests_on_its_springs():
@@ -94,6 +118,9 @@ def write_variant(tmp_path: Path, changes: dict, base="pre_moto3") -> Path:
     ({"geometry": {"castor_angle": "20 deg"}}, "geometry.castor_angle", "Extra inputs"),
     ({"drive": {"gearbox_sprocket_centre": ["-600 mm", "400 mm"]}}, "drive.gearbox_sprocket_centre", "ahead of the rear axle"),
     ({"rider": {"lean_axis_height": "650 mm"}}, "rider.lean_axis_height", "Extra inputs"),
+    ({"rider": {"upper_body": {"mass": "70 kg"}}}, "rider.upper_body.mass", "less than the whole rider's"),
+    ({"rider": {"upper_body": {"com": ["600 mm", "930 mm"]}}}, "rider.upper_body.inertia", "would not be a rigid body"),
+    ({"rider": {"upper_body": {"stiffness": "-5 N*m/rad"}}}, "rider.upper_body.stiffness", "greater than 0"),
 ])
 def test_a_bad_bike_is_one_line_naming_file_and_key(tmp_path, changes, key, message):
     path = write_variant(tmp_path, changes)

@@ -336,6 +336,8 @@ class RiderGains(CoreModel):
     speed_integral: float
     speed_preview: float
     max_lean: float
+    body_lean: float
+    max_body_lean: float
 
 
 class DriveConfig(CoreModel):
@@ -358,6 +360,14 @@ class AeroConfig(CoreModel):
     centre_of_pressure: Vec3
 
 
+class UpperBodyConfig(CoreModel):
+    dof: int
+    qpos: int
+    #: N m/rad and N m s/rad.
+    stiffness: float
+    damping: float
+
+
 class BikeConfig(CoreModel):
     front: WheelConfig
     rear: WheelConfig
@@ -370,6 +380,7 @@ class BikeConfig(CoreModel):
     swingarm_dof: int
     fork_damping: float
     swingarm_damping: float
+    upper_body: UpperBodyConfig | None
     drive: DriveConfig
     brakes: BrakesConfig
     aero: AeroConfig

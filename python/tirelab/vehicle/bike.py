@@ -180,16 +180,37 @@ class RiderGains(Spec):
     speed_integral: Annotated[float, si_field("N*m/m"), Field(ge=0)] = 30.0
     speed_preview: Annotated[float, si_field("s"), Field(ge=0)] = 0.5
     max_lean: Angle = Field(default=math.radians(55), gt=0, lt=math.radians(70))
+    #: The upper body's lean into the turn relative to the frame, per
+    #: target roll (0: in line with the bike; hanging off, 0.3 or so), and its largest.
+    body_lean: float = Field(default=0.0, ge=0, le=1)
+    max_body_lean: Angle = Field(default=math.radians(30), ge=0, lt=math.radians(60))
+
+
+class UpperBody(Spec):
+    """The part of the rider that leans (trunk, head, arms): on a hinge
+    at the hip, about the frame's forward axis, held by the rider at the
+    lean asked for (`RiderGains.body_lean`) with the stiffness and damping of
+    the trunk's muscles. Its mass, centre of mass and inertia are part of
+    the rider's: the rest stays welded to the frame."""
+
+    mass: Mass
+    com: Point
+    inertia: Inertia
+    hip: Point
+    stiffness: Annotated[float, si_field("N*m/rad"), Field(gt=0)]
+    damping: Annotated[float, si_field("N*m*s/rad"), Field(ge=0)]
 
 
 class Rider(Spec):
-    """The rider's body, welded to the rear frame (the upper body's lean is
-    not modelled yet), and how the rider rides (`gains`)."""
+    """The whole rider's body (mass, centre of mass, inertia), welded to
+    the rear frame but for its `upper_body`, if given; how the rider rides
+    (`gains`)."""
 
     source: Source
     mass: Mass
     com: Point
     inertia: Inertia
+    upper_body: UpperBody | None = None
     gains: RiderGains = RiderGains()
 
 
@@ -266,6 +287,22 @@ class Placed:
     mass: float
     com: np.ndarray
     inertia: np.ndarray
+
+
+def _about_origin(p: Placed) -> np.ndarray:
+    """The inertia tensor of `p` about the origin (parallel axes)."""
+    return p.inertia + p.mass * (p.com @ p.com * np.eye(3) - np.outer(p.com, p.com))
+
+
+def _remainder(whole: Placed, part: Placed) -> Placed:
+    """What is left of `whole` without `part` (its mass may be <= 0, its
+    inertia unphysical: `Bike._check_layout` says so)."""
+    mass = whole.mass - part.mass
+    if mass <= 0:
+        return Placed(mass, whole.com, whole.inertia)
+    com = (whole.mass * whole.com - part.mass * part.com) / mass
+    rest = Placed(mass, com, np.zeros((3, 3)))
+    return Placed(mass, com, _about_origin(whole) - _about_origin(part) - _about_origin(rest))
 
 
 def _xz(p) -> np.ndarray:
@@ -382,12 +419,22 @@ class Bike(ParameterSet):
                 out[name] = Placed(body.mass, com, rot @ body.inertia.tensor() @ rot.T)
         if self.spec.rider is not None:
             r = self.spec.rider
-            out["rider"] = Placed(r.mass, _xz(r.com), r.inertia.tensor())
+            whole = Placed(r.mass, _xz(r.com), r.inertia.tensor())
+            if (u := r.upper_body) is None:
+                out["rider"] = whole
+            else:
+                out["rider_upper_body"] = Placed(u.mass, _xz(u.com), u.inertia.tensor())
+                out["rider"] = _remainder(whole, out["rider_upper_body"])
         for end, axle in (("front", sv.front_axle), ("rear", sv.rear_axle)):
             wheel = getattr(w, end)
             tensor = np.diag([wheel.diametral_inertia, wheel.spin_inertia, wheel.diametral_inertia])
             out[f"{end}_wheel"] = Placed(wheel.mass, _xz(axle), tensor)
         return out
+
+    @property
+    def upper_body(self) -> "UpperBody | None":
+        """The rider's leaning upper body, if the bike file gives one."""
+        return self.spec.rider.upper_body if self.spec.rider is not None else None
 
     @property
     def mass(self) -> float:
@@ -411,7 +458,8 @@ class Bike(ParameterSet):
             self._fail("geometry.fork_offset", f"the trail ({self.trail * 1e3:.1f} mm, derived) is below "
                        f"geometry.minimum_trail ({g.minimum_trail * 1e3:.1f} mm)")
         for name, body in self.bodies().items():
-            key = {"rider": "rider", "front_wheel": "wheels.front", "rear_wheel": "wheels.rear"}.get(name, f"bodies.{name}")
+            key = {"rider": "rider", "rider_upper_body": "rider.upper_body", "front_wheel": "wheels.front",
+                   "rear_wheel": "wheels.rear"}.get(name, f"bodies.{name}")
             if body.com[2] <= 0:
                 self._fail(f"{key}.com", f"the centre of mass is {body.com[2] * 1e3:.1f} mm above the road: "
                            "it must be above it")
@@ -419,6 +467,7 @@ class Bike(ParameterSet):
         if not sv.rear_axle[0] < x < sv.front_axle[0]:
             self._fail("bodies", f"the bike's centre of mass ({x * 1e3:.1f} mm from the pivot) lies outside the "
                        f"wheelbase ({sv.rear_axle[0] * 1e3:.1f} to {sv.front_axle[0] * 1e3:.1f} mm): it cannot stand")
+        self._check_upper_body()
         self._check_drive()
         if self.spec.suspension is not None:
             for end in ("front", "rear"):
@@ -426,6 +475,21 @@ class Bike(ParameterSet):
                 if s.reference_stroke > s.travel:
                     self._fail(f"suspension.{end}.reference_stroke", f"{s.reference_stroke * 1e3:.1f} mm is beyond "
                                f"the travel ({s.travel * 1e3:.1f} mm)")
+
+    def _check_upper_body(self):
+        """The upper body is a part of the rider: lighter, and leaving a
+        rest that is a rigid body."""
+        u = self.upper_body
+        if u is None:
+            return
+        if u.mass >= self.spec.rider.mass:
+            self._fail("rider.upper_body.mass", f"{u.mass:g} kg: must be less than the whole rider's "
+                       f"({self.spec.rider.mass:g} kg)")
+        moments = np.linalg.eigvalsh(self.bodies()["rider"].inertia)
+        if moments[0] <= 0 or moments[2] > moments[0] + moments[1] + 1e-12 * moments[2]:
+            self._fail("rider.upper_body.inertia", "the rider without the upper body would not be a rigid body "
+                       f"(principal moments {_moments(moments)} kg*m^2): the upper body's inertia, mass or centre "
+                       "of mass does not fit within the whole rider's")
 
     @property
     def rider_gains(self) -> RiderGains:

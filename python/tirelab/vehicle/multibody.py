@@ -1,7 +1,9 @@
 """The bike's multibody model on MuJoCo, generated from its data (no XML
 file to keep in step with the YAML).
 
-The tree: the rear frame, free in space (the rider welded to it); on it the
+The tree: the rear frame, free in space (the rider welded to it, but for
+the upper body on a hinge at the hip, about the frame's forward axis, its
+spring and damper the trunk's muscles); on it the
 swingarm, a hinge at the pivot with the rear spring and damper through the
 linkage, carrying the rear wheel; the steering, a hinge on the steering
 axis, carrying the fork lowers on a slide along that axis (the front spring
@@ -90,6 +92,11 @@ def mjcf(bike: Bike, *, timestep: float, integrator: str = "Euler", energy: bool
 
     lock = f' range="{-bike.spec.geometry.steering_lock:.17g} {bike.spec.geometry.steering_lock:.17g}"' if full else ""
     rider = (f'<body name="rider">{_inertial(bodies["rider"], np.zeros(3))}</body>' if "rider" in bodies else "")
+    if (u := bike.upper_body) is not None:
+        hip = np.array([u.hip[0], 0.0, u.hip[1]])
+        rider += (f'<body name="rider_upper_body" pos="{_vec(hip)}"><joint name="body_lean" type="hinge" axis="1 0 0" '
+                  f'stiffness="{u.stiffness:.17g}" damping="{u.damping:.17g}"/>'
+                  f'{_inertial(bodies["rider_upper_body"], hip)}</body>')
     if full:
         rear = (f'<body name="swingarm" pos="{_vec(pivot)}">{_spring("swingarm", "hinge", [0, 1, 0], s.swingarm)}'
                 f'{_inertial(bodies["swingarm"], pivot)}{wheel("rear", rear_axle, pivot)}</body>')

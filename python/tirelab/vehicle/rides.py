@@ -187,7 +187,7 @@ def _unit_of(column: str) -> tuple[str, float, float]:
 #: The unit of each rider gain (`Bike.rider_gains`), for overrides given as numbers or quantities.
 GAIN_UNITS = {"preview": "s", "min_preview_distance": "m", "roll": "N*m/rad", "roll_rate": "N*m*s/rad",
               "steer_rate": "N*m*s/rad", "speed": "N*m*s/m", "speed_integral": "N*m/m", "speed_preview": "s",
-              "max_lean": "rad"}
+              "max_lean": "rad", "body_lean": "dimensionless", "max_body_lean": "rad"}
 
 
 def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:
@@ -218,6 +218,10 @@ def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGain
         fork_qpos=mb.qpos["fork"], swingarm_qpos=mb.qpos["swingarm"],
         fork_dof=mb.dof["fork"], swingarm_dof=mb.dof["swingarm"],
         fork_damping=float(m.dof_damping[mb.dof["fork"]]), swingarm_damping=float(m.dof_damping[mb.dof["swingarm"]]),
+        upper_body=(core.UpperBodyConfig(dof=mb.dof["body_lean"], qpos=mb.qpos["body_lean"],
+                                         stiffness=float(m.jnt_stiffness[m.joint("body_lean").id]),
+                                         damping=float(m.dof_damping[mb.dof["body_lean"]]))
+                    if bike.upper_body is not None else None),
         drive=core.DriveConfig(gearbox_sprocket_centre=[d.gearbox_sprocket_centre[0], 0.0, d.gearbox_sprocket_centre[1]],
                                gearbox_sprocket_radius=d.gearbox_sprocket_radius,
                                rear_sprocket_radius=d.rear_sprocket_radius, max_wheel_torque=d.max_wheel_torque),

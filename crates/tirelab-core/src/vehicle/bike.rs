@@ -2,7 +2,7 @@
 //! the road (contact, load from the tire's radial stiffness and damping,
 //! slips, the coupled tire component), the chain drive, the brakes, the
 //! aerodynamic drag and lift; written into MuJoCo's `xfrc_applied` (forces
-//! at points) and `qfrc_applied` (the steering, brake torques).
+//! at points) and `qfrc_applied` (the steering, brake and upper-body torques).
 //!
 //! Sign conventions: docs/conventions.md (ISO-W contact frames, world z up).
 
@@ -47,6 +47,21 @@ pub struct AeroConfig {
     pub centre_of_pressure: Vec3,
 }
 
+/// The rider's upper body on its hinge at the hip (about the frame's
+/// forward axis), held by the trunk's muscles at the lean asked for
+/// (`RiderGains`): `tau = -k (theta - theta*) - c theta'`. The passive part,
+/// `-k theta - c theta'`, is the hinge's spring and damper in MuJoCo; the
+/// rider adds `k theta*`.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UpperBodyConfig {
+    pub dof: usize,
+    pub qpos: usize,
+    /// N m/rad and N m s/rad.
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
 /// Where the bike's parts are in the MuJoCo model, and what the ride needs.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -64,6 +79,8 @@ pub struct BikeConfig {
     pub swingarm_dof: usize,
     pub fork_damping: f64,
     pub swingarm_damping: f64,
+    /// None: the rider is welded to the frame whole.
+    pub upper_body: Option<UpperBodyConfig>,
     pub drive: DriveConfig,
     pub brakes: BrakesConfig,
     pub aero: AeroConfig,
@@ -103,6 +120,10 @@ named_record! {
         brake_torque_front: "brake_torque_front",
         brake_torque_rear: "brake_torque_rear",
         fork_travel: "fork_travel",
+        /// The rider's upper body relative to the frame (positive to the right), rad, and the torque holding it, N m.
+        body_lean: "body_lean",
+        target_body_lean: "target_body_lean",
+        body_lean_torque: "body_lean_torque",
         swingarm_angle: "swingarm_angle",
         lateral_error: "lateral_error",
         station: "station",
@@ -122,13 +143,15 @@ const N_TIRE: usize = TireOutput::NAMES.len();
 /// Where the work done on the bike is booked (`BikeModel::work`): each
 /// tire's slip forces (Fx at the slip point, Fy, and Mz), its normal force
 /// and its other moments (Mx, My); the chain on the wheel and on the frame;
-/// aero; the rider's steering; the brakes; the suspension dampers.
-pub const WORK_NAMES: [&str; 14] = [
+/// aero; the rider's steering; the brakes; the rider leaning the upper
+/// body; the suspension dampers and the trunk's damping.
+pub const WORK_NAMES: [&str; 16] = [
     "tire_front_slip", "tire_front_normal", "tire_front_moments", "tire_rear_slip", "tire_rear_normal", "tire_rear_moments",
-    "drive_wheel", "drive_frame", "aero", "steering", "brake_front", "brake_rear", "suspension_front", "suspension_rear",
+    "drive_wheel", "drive_frame", "aero", "steering", "brake_front", "brake_rear", "body_lean", "suspension_front",
+    "suspension_rear", "body_lean_damping",
 ];
 const N_WRENCH: usize = 9;
-const N_TORQUE: usize = 3;
+const N_TORQUE: usize = 4;
 const N_SOURCES: usize = WORK_NAMES.len();
 
 /// The work of each applied force over the ride, by the trapezoidal rule
@@ -137,10 +160,12 @@ const N_SOURCES: usize = WORK_NAMES.len();
 #[derive(Debug, Clone, Default)]
 struct Ledger {
     wrenches: [Wrench; N_WRENCH],
-    /// Degree of freedom and generalized force of the steering and brake torques.
+    /// Degree of freedom and generalized force of the steering, brake and
+    /// upper-body torques (a rider welded whole: the steering's dof and 0).
     torques: [(usize, f64); N_TORQUE],
-    /// Degree of freedom and damping of the suspension's joints.
-    dampers: [(usize, f64); 2],
+    /// Degree of freedom and damping of the suspension's joints and the
+    /// upper body's hinge (a rider welded whole: the steering's dof and 0).
+    dampers: [(usize, f64); 3],
     power_at_start: [f64; N_SOURCES],
     dt: f64,
     work: [f64; N_SOURCES],
@@ -226,6 +251,7 @@ pub struct BikeModel {
     next_record: f64,
     commands: Commands,
     drive_torque: f64,
+    body_lean_torque: f64,
     crash: Option<Crash>,
     /// The rear frame's pitch at the last step, rad (nose up positive).
     pitch: f64,
@@ -263,6 +289,14 @@ impl BikeModel {
                 return Err(ConfigError::new(&format!("bike.{key}"), "must be finite and positive"));
             }
         }
+        if let Some(u) = &cfg.upper_body {
+            if !(u.stiffness.is_finite() && u.stiffness > 0.0) {
+                return Err(ConfigError::new("bike.upper_body.stiffness", "must be finite and positive"));
+            }
+            if !(u.damping.is_finite() && u.damping >= 0.0) {
+                return Err(ConfigError::new("bike.upper_body.damping", "must be finite and not negative"));
+            }
+        }
         if !(0.0..=1.0).contains(&cfg.brakes.front_share) {
             return Err(ConfigError::new("bike.brakes.front_share", "must be between 0 and 1"));
         }
@@ -290,9 +324,17 @@ impl BikeModel {
             next_record: time,
             commands: Commands::default(),
             drive_torque: 0.0,
+            body_lean_torque: 0.0,
             crash: None,
             pitch: 0.0,
-            ledger: Ledger { dampers: [(cfg.fork_dof, cfg.fork_damping), (cfg.swingarm_dof, cfg.swingarm_damping)], ..Ledger::default() },
+            ledger: Ledger {
+                dampers: [
+                    (cfg.fork_dof, cfg.fork_damping),
+                    (cfg.swingarm_dof, cfg.swingarm_damping),
+                    cfg.upper_body.as_ref().map_or((cfg.steer_dof, 0.0), |u| (u.dof, u.damping)),
+                ],
+                ..Ledger::default()
+            },
             timing: [0.0; 3],
             vehicle: Vec::new(),
             tires: [Vec::new(), Vec::new()],
@@ -309,8 +351,9 @@ impl BikeModel {
     pub fn extent(&self) -> (usize, usize, usize) {
         let c = &self.cfg;
         let bodies = [c.rear_frame_body, self.front.wheel.link.body, self.rear.wheel.link.body].into_iter().max().unwrap_or(0);
-        let dofs = [c.steer_dof, c.fork_dof, c.swingarm_dof, self.front.wheel.link.spin_dof, self.rear.wheel.link.spin_dof].into_iter().max().unwrap_or(0);
-        let qpos = [c.steer_qpos, c.fork_qpos, c.swingarm_qpos].into_iter().max().unwrap_or(0);
+        let lean = c.upper_body.as_ref().map_or((0, 0), |u| (u.dof, u.qpos));
+        let dofs = [c.steer_dof, c.fork_dof, c.swingarm_dof, lean.0, self.front.wheel.link.spin_dof, self.rear.wheel.link.spin_dof].into_iter().max().unwrap_or(0);
+        let qpos = [c.steer_qpos, c.fork_qpos, c.swingarm_qpos, lean.1].into_iter().max().unwrap_or(0);
         (bodies + 1, dofs + 1, qpos + 1)
     }
 
@@ -413,12 +456,22 @@ impl BikeModel {
         let [wheel, frame] = self.drive(s);
         let aero = self.aero(s);
         self.ledger.wrenches[6..].copy_from_slice(&[wheel, frame, aero]);
-        self.ledger.torques = [(self.cfg.steer_dof, self.commands.steer_torque), brakes[0], brakes[1]];
+        let lean = match &self.cfg.upper_body {
+            Some(u) => {
+                self.body_lean_torque = -u.stiffness * (qpos[u.qpos] - self.commands.target_body_lean) - u.damping * s.qvel[u.dof];
+                (u.dof, u.stiffness * self.commands.target_body_lean)
+            }
+            None => (self.cfg.steer_dof, 0.0),
+        };
+        self.ledger.torques = [(self.cfg.steer_dof, self.commands.steer_torque), brakes[0], brakes[1], lean];
         for w in &self.ledger.wrenches {
             w.add_to(xfrc_applied);
         }
+        for (dof, _) in self.ledger.torques {
+            qfrc_applied[dof] = 0.0;
+        }
         for (dof, q) in self.ledger.torques {
-            qfrc_applied[dof] = q;
+            qfrc_applied[dof] += q;
         }
         self.ledger.open(s, dt);
         self.time += dt;
@@ -478,6 +531,9 @@ impl BikeModel {
             brake_torque_front: self.front.brake,
             brake_torque_rear: self.rear.brake,
             fork_travel: qpos[self.cfg.fork_qpos],
+            body_lean: self.cfg.upper_body.as_ref().map_or(0.0, |u| qpos[u.qpos]),
+            target_body_lean: c.target_body_lean,
+            body_lean_torque: self.body_lean_torque,
             swingarm_angle: qpos[self.cfg.swingarm_qpos],
             lateral_error: c.lateral_error,
             station: c.station,

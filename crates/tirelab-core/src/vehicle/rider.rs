@@ -15,6 +15,9 @@
 //! torque: positive drives the rear wheel (to the drive's limit), negative
 //! brakes both (the brakes' share and limit); its target is the path's speed
 //! `speed_preview` seconds ahead, so that the rider brakes before a corner.
+//! The rider's upper body leans into the turn, relative to the frame, by
+//! `body_lean` times the target roll (at most `max_body_lean`): hanging off,
+//! which moves the centre of mass inside so that the bike leans less.
 
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -52,6 +55,10 @@ pub struct RiderGains {
     pub speed_preview: f64,
     /// The largest lean the rider asks for, rad.
     pub max_lean: f64,
+    /// The upper body's lean relative to the frame, per target roll (0: in
+    /// line with the bike), and its largest, rad.
+    pub body_lean: f64,
+    pub max_body_lean: f64,
 }
 
 /// What the rider sees of the bike.
@@ -77,6 +84,8 @@ pub struct Commands {
     pub wheel_torque: f64,
     /// The lean the rider aims at, rad, and the path's arc length at the nearest point, m.
     pub target_roll: f64,
+    /// The upper body's lean relative to the frame the rider aims at, rad (positive to the right).
+    pub target_body_lean: f64,
     pub station: f64,
     /// Distance to the left of the path, m.
     pub lateral_error: f64,
@@ -133,7 +142,7 @@ impl Path {
 impl Rider {
     pub fn new(path: Path, gains: RiderGains, gravity: f64, torque_limits: (f64, f64)) -> Result<Self, ConfigError> {
         path.validate()?;
-        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.speed_preview, gains.max_lean];
+        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.speed_preview, gains.max_lean, gains.body_lean, gains.max_body_lean];
         if g.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(ConfigError::new("rider.gains", "must be finite and not negative"));
         }
@@ -175,6 +184,7 @@ impl Rider {
         let l2 = (dx * dx + dy * dy).max(1e-6);
         let curvature = 2.0 * ahead_left / l2;
         let target_roll = (-(s.speed * s.speed * curvature / self.gravity).atan()).clamp(-g.max_lean, g.max_lean);
+        let target_body_lean = (g.body_lean * target_roll).clamp(-g.max_body_lean, g.max_body_lean);
         let steer_torque = -g.roll * (s.roll - target_roll) - g.roll_rate * s.roll_rate - g.steer_rate * s.steer_rate;
         let target_speed = self.path.at(station + g.speed_preview * s.speed.abs()).2;
         let error = target_speed - s.speed;
@@ -185,6 +195,6 @@ impl Rider {
             self.speed_error_integral = integral;
         }
         let finished = station + reach >= self.path.length();
-        Commands { steer_torque, wheel_torque, target_roll, station, lateral_error, target_speed, finished }
+        Commands { steer_torque, wheel_torque, target_roll, target_body_lean, station, lateral_error, target_speed, finished }
     }
 }

@@ -76,10 +76,20 @@ bodies:
 rider:
   source: >-
     assumption: a 65 kg rider in a racing crouch (the paper does not give the
-    rider), fixed to the frame
+    rider). The upper body (trunk, head and arms: 38 kg, near the 60 % of
+    de Leva's 1996 segment tables) leans on a hinge at the hip, held by the
+    trunk's muscles (stiffness and damping: assumptions, a 3.4 Hz mode about
+    0.7 of critical damping); the legs and pelvis stay with the frame
   mass: 65 kg
   com: [80 mm, 850 mm]
   inertia: {xx: 4.0 kg*m^2, yy: 4.5 kg*m^2, zz: 1.5 kg*m^2, xz: -1.0 kg*m^2}
+  upper_body:
+    mass: 38 kg
+    com: [150 mm, 930 mm]
+    inertia: {xx: 1.0 kg*m^2, yy: 1.2 kg*m^2, zz: 0.6 kg*m^2, xz: -0.2 kg*m^2}
+    hip: [-40 mm, 800 mm]
+    stiffness: 800 N*m/rad
+    damping: 50 N*m*s/rad
 
 suspension:
   front:
