@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import tirelab
+from tirelab import _core
 from tirelab.errors import ParameterError
 from tirelab.vehicle import maneuvers as mv
 from tirelab.vehicle.rides import TIRE_CHANNELS, VEHICLE_CHANNELS, ride
@@ -58,7 +59,7 @@ def test_a_wheel_in_the_air_is_a_normal_case():
     the ride goes on, the rider eases the drive."""
     r = ride("pre_moto3", mv.straight(length="120 m", speed="5 m/s", final_speed="30 m/s", acceleration="10 m/s^2"))
     assert r.crashed is None
-    assert (r.front.channels["Fz"] == 0).any()
+    assert (r.front.inputs["Fz"] == 0).any()
     assert np.isfinite(r.front.forces.to_numpy()).all()
 
 
@@ -159,3 +160,41 @@ def test_a_slippery_road_is_a_crash_where_a_dry_one_is_not():
     assert slippery.crashed is not None and "saturated" in slippery.crashed.reason
     with pytest.raises(ParameterError, match="road_grip"):
         ride("pre_moto3", turn, road_grip=0.0)
+
+
+@pytest.mark.parametrize("bike", ["pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526"])
+def test_the_default_gains_ride_every_shipped_bike_from_5_to_40_m_s(bike):
+    """Steady turns at a third of g at 5 and 40 m/s and a lane change at 5
+    m/s: no crash, and over the last 5 s of each turn the roll within 2 deg
+    rms of the rider's target (measured 1.2-1.3 deg at 5 m/s, where the
+    pure pursuit hunts slowly, and 1.2-1.3 deg at 40 m/s). With the arms'
+    steering damping at 4 N m s/rad instead of 6 the Pre-Moto3 wobbles at
+    8.9 Hz at 40 m/s (2.6 deg rms): docs/physics.md, section 18."""
+    for v in (5, 40):
+        r = ride(bike, mv.steady_turn(radius=f"{v * v / 3.0} m", speed=f"{v} m/s", duration="10 s"))
+        assert r.crashed is None, (v, r.crashed)
+        late = r.vehicle.index > 5
+        error = np.degrees((r.vehicle["roll"] - r.vehicle["target_roll"])[late])
+        assert np.sqrt(np.mean(error ** 2)) < 2.0, v
+    lane = ride(bike, mv.lane_change(speed="5 m/s"))
+    assert lane.crashed is None and lane.vehicle["lateral_error"].abs().max() < 0.5
+
+
+def test_a_ride_tire_is_a_tire_result_and_its_inputs_replay(slaloms):
+    """`.forces` and `.channels` have the columns `simulate_tire` gives (but
+    the patch's lateral centre, which the ride does not record), and the
+    rear tire run on its own from the ride's recorded inputs (10 ms rows:
+    `telemetry()`) heats as it did on the bike: measured within 1.4 mK of a
+    2.08 K rise at the tread surface and 1.4 Pa of a 122 Pa pressure rise."""
+    r = slaloms["tight"]
+    tire = r.bike.tires["rear"]
+    alone = tirelab.simulate_tire(tire, r.rear.telemetry(), output_interval="0.1 s",
+                                  initial_temperature=r.rear.forces["T_tread_core"].iloc[0])
+    assert list(r.rear.forces.columns) == list(alone.forces.columns)
+    assert list(r.rear.channels.columns) == [c for c in alone.channels.columns if c != "patch_y_centre"]
+    assert list(r.rear.inputs.columns) == list(_core.INPUT_CHANNELS)
+    ride_ch, alone_ch = r.rear.channels, alone.channels
+    for column, bound in (("T_tread_surface", 0.01), ("T_tread_core", 0.01), ("p_inner_air", 10.0)):
+        on_bike = ride_ch[column].reindex(alone_ch.index, method="nearest")
+        rise = ride_ch[column].iloc[-1] - ride_ch[column].iloc[0]
+        assert rise > 10 * bound and (alone_ch[column] - on_bike).abs().max() < bound, column

@@ -175,7 +175,7 @@ class RiderGains(Spec):
     min_preview_distance: Length = 4.0
     roll: Annotated[float, si_field("N*m/rad"), Field(ge=0)] = 150.0
     roll_rate: Annotated[float, si_field("N*m*s/rad"), Field(ge=0)] = 30.0
-    steer_rate: Annotated[float, si_field("N*m*s/rad"), Field(ge=0)] = 4.0
+    steer_rate: Annotated[float, si_field("N*m*s/rad"), Field(ge=0)] = 6.0
     speed: Annotated[float, si_field("N*m*s/m"), Field(ge=0)] = 120.0
     speed_integral: Annotated[float, si_field("N*m/m"), Field(ge=0)] = 30.0
     speed_preview: Annotated[float, si_field("s"), Field(ge=0)] = 0.5

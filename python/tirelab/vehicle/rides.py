@@ -35,9 +35,6 @@ MAX_PATH_ERROR = 5.0
 
 
 VEHICLE_CHANNELS: tuple[str, ...] = tuple(_core.VEHICLE_CHANNELS)
-#: SI units of the wheel state a tire saw.
-WHEEL_UNITS = {"Fz": "N", "vx": "m/s", "slip_ratio": "-", "slip_angle": "rad", "camber": "rad", "T_air": "K",
-               "T_track": "K"}
 TIRE_CHANNELS: tuple[str, ...] = (*_core.WHEEL_INPUTS, *_core.TIRE_OUTPUTS)
 
 
@@ -52,18 +49,33 @@ class Crash:
 
 @dataclass
 class RideTire:
-    """One tire through the ride: its inputs (`channels`: the wheel state
-    the tire saw, Fz vx slip_ratio slip_angle camber T_air T_track) and its
-    outputs (`forces`: TIRE_OUTPUTS, forces, moments, spin, powers, grip,
-    pressure, layer temperatures), one row per record, SI."""
+    """One tire through the ride, one row per record, SI: `inputs`, the
+    wheel state it saw and its forces and spin (the source paper's Table 2
+    channels, as a `Telemetry` takes them: `telemetry()`); `forces` and
+    `channels` as `simulate_tire` gives them (TIRE_OUTPUTS: forces,
+    moments, spin, powers, grip, pressure, patch, layer temperatures; and
+    the thermal channels joined with them); `table`, everything recorded."""
 
     table: pd.DataFrame
+    #: The inflation's ambient pressure, Pa (the absolute inner-air pressure is the gauge plus it).
+    ambient_pressure: float
 
     @cached_property
-    def channels(self) -> pd.DataFrame:
-        df = self.table[list(_core.WHEEL_INPUTS)].copy()
-        df.attrs["units"] = dict(WHEEL_UNITS)
+    def inputs(self) -> pd.DataFrame:
+        from ..telemetry import CHANNELS
+
+        df = self.table[[c for c in CHANNELS if c != "t"]].copy()
+        df.attrs["units"] = {c: CHANNELS[c][0] for c in df.columns}
         return df
+
+    def telemetry(self):
+        """The inputs as a `Telemetry`, e.g. to run the tire again on its own:
+        `tirelab.simulate_tire(tire, ride.rear.telemetry())`."""
+        from ..telemetry import Telemetry
+
+        inputs = self.inputs
+        return Telemetry.from_dataframe(inputs.reset_index(), units={"t": "s", **inputs.attrs["units"]},
+                                        source="ride tire inputs")
 
     @cached_property
     def forces(self) -> pd.DataFrame:
@@ -72,6 +84,18 @@ class RideTire:
         df = self.table[list(_core.TIRE_OUTPUTS)].copy()
         df.attrs["units"] = {c: OUTPUT_UNITS[c] for c in df.columns}
         return df
+
+    @cached_property
+    def channels(self) -> pd.DataFrame:
+        from ..thermal import LAYERS, OUTPUT_UNITS
+
+        f = self.forces
+        thermal = pd.DataFrame({**{f"T_{layer}": f[f"T_{layer}"] for layer in LAYERS}, "T_inner_air": f["T_inner_air"],
+                                "p_inner_air": f["p_gauge"] + self.ambient_pressure, "p_inner_air_gauge": f["p_gauge"],
+                                **{c: f[c] for c in f if c.startswith("patch_")}})
+        joined = thermal.join(f.drop(columns=["p_gauge", *[c for c in f if c in thermal]]))
+        joined.attrs["units"] = {c: OUTPUT_UNITS[c] for c in joined.columns}
+        return joined
 
 
 @dataclass
@@ -332,8 +356,9 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     vehicle["fork_travel"] += sus.front.reference_stroke
     vehicle["rear_travel"] = vehicle["swingarm_angle"] * float(sv.pivot[0] - sv.rear_axle[0]) + sus.rear.reference_stroke
     vehicle.attrs["units"] = {c: _si_unit(c) for c in vehicle.columns}
-    tires = [RideTire(pd.DataFrame(raw.reshape(-1, len(TIRE_CHANNELS)), columns=list(TIRE_CHANNELS),
-                                   index=vehicle.index)) for raw in (front_raw, rear_raw)]
+    tires = [RideTire(pd.DataFrame(raw.reshape(-1, len(TIRE_CHANNELS)), columns=list(TIRE_CHANNELS), index=vehicle.index),
+                      bike.tires[end].spec.inflation.ambient_pressure)
+             for end, raw in (("front", front_raw), ("rear", rear_raw))]
     dissipated = {e: stepper.dissipated_energy(e) for e in ("front", "rear")}
     if crash is None:  # the state after the last step, and the ledger closed on it
         step1(m, d)
