@@ -114,6 +114,7 @@ def test_a_replay_leans_as_the_trace_did():
     ("x[m],y[m]\n0,0\n10,0\nten,10\n0,10\n", "column 'x[m]', row 2 (line 4): not a finite number"),
     ("x[m],y[m]\n0,0\n0,0\n10,10\n0,10\n", "points 0 and 1 coincide"),
     ("x[kg],y[m]\n0,0\n10,0\n10,10\n0,10\n", "column 'x[kg]'"),
+    ("x[m],y[m],width[m]\n0,0,8\n10,0,8\n10,10,0\n0,10,8\n", "column 'width', row 2: 0 m, must be positive"),
 ])
 def test_bad_track_files_name_the_file_column_and_row(tmp_path, text, message):
     path = tmp_path / "track.csv"

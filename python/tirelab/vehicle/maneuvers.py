@@ -240,15 +240,18 @@ def _comment_lines(path: Path) -> int:
     return n
 
 
-def _resample_closed(x: np.ndarray, y: np.ndarray, where: str) -> tuple[np.ndarray, np.ndarray]:
+def _resample_closed(x: np.ndarray, y: np.ndarray, where: str,
+                     width: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """A closed centerline through the points (periodic cubic spline on
-    their chord length), sampled every DS."""
+    their chord length), sampled every DS; the width at each sample (linear
+    between the points), if given."""
     from scipy.interpolate import CubicSpline
 
     if len(x) < 4:
         raise ParameterError(f"{where}: a track needs 4 centerline points or more, not {len(x)}")
     if math.hypot(x[-1] - x[0], y[-1] - y[0]) < 1e-6:  # given closed: drop the repeat
         x, y = x[:-1], y[:-1]
+        width = width[:-1] if width is not None else None
     seg = np.hypot(np.diff(np.append(x, x[0])), np.diff(np.append(y, y[0])))
     if np.any(seg < 1e-6):
         i = int(np.argmin(seg))
@@ -260,23 +263,118 @@ def _resample_closed(x: np.ndarray, y: np.ndarray, where: str) -> tuple[np.ndarr
     fx, fy = sx(fine), sy(fine)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fx), np.diff(fy)))])
     grid = np.arange(0.0, s[-1], DS)
-    return np.interp(grid, s, fx), np.interp(grid, s, fy)
+    w = np.interp(np.interp(grid, s, fine), u, np.append(width, width[0])) if width is not None else None
+    return np.interp(grid, s, fx), np.interp(grid, s, fy), w
 
 
-def lap(track="test_circuit", *, laps: int = 1, top_speed: Quantity = "40 m/s", lateral_acceleration: Quantity = "8 m/s^2",
+#: Spacing of the racing line's points, m (docs/validation.md: within 0.2 % of
+#: half of it), and the margin it keeps from each edge, m: the virtual rider's
+#: path error at speed (up to 2.1 m on the test circuit: its pure pursuit
+#: cuts into the bends) and 0.4 m of the bike's half width.
+RACING_LINE_SPACING = 3.0
+RACING_LINE_MARGIN = 2.5
+
+
+def racing_line(x: np.ndarray, y: np.ndarray, half_width: np.ndarray,
+                spacing: float = RACING_LINE_SPACING) -> tuple[np.ndarray, np.ndarray]:
+    """The minimum-curvature closed line within a track (Braghin et al.
+    2008, "Race driver model"): points every about `spacing` along the closed
+    centerline (x, y), each moved by n_i along its normal within +-half_width,
+    minimising the integral of the squared curvature, sum(kappa_i^2 ds_i),
+    with kappa_i the curvature of the circle through three consecutive points
+    (Menger's: 2 (a x b) / (|a| |b| |a + b|)) and ds_i the mean of the two
+    chords. Projected Gauss-Newton (Bertsekas 1982): the offsets at a bound
+    whose gradient pushes them out are held there, the others take the
+    Gauss-Newton step (ds held), clipped to the bounds and halved until the
+    integral falls. kappa_i depends on three neighbours only: its Jacobian
+    takes six evaluations (the offsets of every third point moved together).
+    Returns the line's points (closed, the first not repeated)."""
+    n = 3 * max(2, math.ceil(len(x) * DS / spacing / 3))
+    pick = np.linspace(0, len(x), n, endpoint=False).astype(int)
+    cx, cy, bound = x[pick], y[pick], np.maximum(half_width[pick], 0.0)
+    tx, ty = np.roll(cx, -1) - np.roll(cx, 1), np.roll(cy, -1) - np.roll(cy, 1)
+    norm = np.hypot(tx, ty)
+    nx, ny = -ty / norm, tx / norm  # to the left
+
+    def curvature(off):
+        px, py = cx + off * nx, cy + off * ny
+        ax, ay = px - np.roll(px, 1), py - np.roll(py, 1)
+        bx, by = np.roll(px, -1) - px, np.roll(py, -1) - py
+        la, lb, lc = np.hypot(ax, ay), np.hypot(bx, by), np.hypot(ax + bx, ay + by)
+        return 2.0 * (ax * by - ay * bx) / (la * lb * lc), 0.5 * (la + lb)
+
+    def integral(off):
+        kappa, ds = curvature(off)
+        return float(np.sum(kappa * kappa * ds))
+
+    i, h = np.arange(n), 1e-6
+    off = np.zeros(n)
+    for _ in range(200):
+        kappa, ds = curvature(off)
+        jac = np.zeros((n, n))
+        for r in range(3):
+            e = np.zeros(n)
+            e[r::3] = h
+            jac[i, (i + (r - i + 1) % 3 - 1) % n] = (curvature(off + e)[0] - curvature(off - e)[0]) / (2 * h)
+        grad = jac.T @ (ds * kappa)
+        hess = jac.T @ (ds[:, None] * jac)
+        held = ((off <= -bound + 1e-9) & (grad > 0)) | ((off >= bound - 1e-9) & (grad < 0))
+        free = ~held
+        if not free.any() or np.max(np.abs(grad[free])) < 1e-12:
+            break
+        step = np.zeros(n)
+        ridge = 1e-12 * np.trace(hess) / n  # straights: offsets that keep them straight leave kappa alone
+        step[free] = np.linalg.solve(hess[np.ix_(free, free)] + ridge * np.eye(free.sum()), -grad[free])
+        now, t = integral(off), 1.0
+        while t > 1e-6:
+            trial = np.clip(off + t * step, -bound, bound)
+            if integral(trial) < now:
+                break
+            t *= 0.5
+        else:
+            break
+        moved = np.max(np.abs(trial - off))
+        off = trial
+        if moved < 1e-7:
+            break
+    return cx + off * nx, cy + off * ny
+
+
+def _track_path(track) -> Path:
+    """A shipped track by name (`test_circuit`), or a path."""
+    from importlib import resources
+
+    shipped = Path(str(resources.files("tirelab") / "data" / "tracks" / f"{track}.csv"))
+    return shipped if isinstance(track, str) and not Path(track).suffix and shipped.is_file() else Path(track)
+
+
+def lap(track="test_circuit", *, laps: int = 1, line: str | None = None, margin: Quantity = RACING_LINE_MARGIN,
+        top_speed: Quantity = "40 m/s", lateral_acceleration: Quantity = "8 m/s^2",
         acceleration: Quantity = "5 m/s^2", braking: Quantity = "7 m/s^2", start_speed: Quantity = "15 m/s") -> Maneuver:
     """Laps of a track: a centerline CSV (`x[m], y[m]`, optional `width[m]`;
     closed: the last point joins the first) or the shipped `test_circuit`.
-    The line is the centerline; the speed profile the fastest within the
-    lateral, acceleration and braking limits, from `start_speed`."""
-    from importlib import resources
-
+    The `line`: "racing", the minimum-curvature line within the track less
+    `margin` from each edge (`racing_line`; the default when the file gives
+    the width), or "centre", the centerline. The speed profile is the
+    fastest within the lateral, acceleration and braking limits, from
+    `start_speed`."""
     if not isinstance(laps, int) or laps < 1:
         raise ParameterError(f"lap: laps = {laps!r}: 1 or more")
-    shipped = Path(str(resources.files("tirelab") / "data" / "tracks" / f"{track}.csv"))
-    path = shipped if isinstance(track, str) and not Path(track).suffix and shipped.is_file() else Path(track)
+    path = _track_path(track)
     cols = _read_columns(path, {"x": "m", "y": "m"}, {"width": "m"}, "track")
-    x, y = _resample_closed(cols["x"], cols["y"], str(path))
+    width = cols.get("width")
+    line = line if line is not None else ("racing" if width is not None else "centre")
+    if line not in ("racing", "centre"):
+        raise ParameterError(f"lap: line = {line!r}: 'racing' or 'centre'")
+    if width is not None and np.any(width <= 0):
+        row = int(np.flatnonzero(width <= 0)[0])
+        raise ParameterError(f"{path}: column 'width', row {row}: {width[row]:g} m, must be positive")
+    if line == "racing" and width is None:
+        raise ParameterError(f"{path}: the racing line needs the track's width (a width[m] column)")
+    x, y, w = _resample_closed(cols["x"], cols["y"], str(path), width)
+    if line == "racing":
+        half = 0.5 * w - si(margin, "m", "margin")
+        x, y, _ = _resample_closed(*racing_line(x, y, half), str(path))
     x, y = np.tile(x, laps), np.tile(y, laps)
     x, y = np.append(x, x[0]), np.append(y, y[0])
     man = Maneuver("lap", x, y, np.zeros(len(x)))
@@ -288,7 +386,7 @@ def lap(track="test_circuit", *, laps: int = 1, top_speed: Quantity = "40 m/s", 
                       start=si(start_speed, "m/s", "start_speed", positive=True))
     length = man.length / laps
     return Maneuver(f"{laps} lap{'s' if laps > 1 else ''} of {path.stem}", x, y, v,
-                    description=f"{length:.0f} m a lap, {v.min():.1f} to {v.max():.1f} m/s")
+                    description=f"{length:.0f} m a lap on the {line} line, {v.min():.1f} to {v.max():.1f} m/s")
 
 
 def replay(trace, *, lead_in: Quantity = "20 m") -> Maneuver:
