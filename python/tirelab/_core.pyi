@@ -6,6 +6,7 @@ The contract is by name: configurations are JSON texts of the structures of
 `config_schema()` (built by `tirelab.contract`), inputs are mappings of the
 names below to 1-D float64 arrays, outputs mappings of names to arrays."""
 
+from collections.abc import Sequence
 from typing import TypedDict, final, type_check_only
 
 import numpy as np
@@ -201,6 +202,18 @@ class BikeStepper:
         xfrc_applied: NDArray[np.float64],
         dt: float,
     ) -> tuple[float, str] | None: ...
+    def forces_at_contact_slips(
+        self,
+        xpos: NDArray[np.float64],
+        xmat: NDArray[np.float64],
+        xipos: NDArray[np.float64],
+        cvel: NDArray[np.float64],
+        subtree_com: NDArray[np.float64],
+        qvel: NDArray[np.float64],
+        xfrc_applied: NDArray[np.float64],
+        contact_slips: Sequence[Sequence[float]],
+        wheel_torque: float,
+    ) -> tuple[tuple[tuple[float, float], tuple[float, float]], tuple[tuple[float, float], tuple[float, float]]]: ...
     def records(self) -> list[NDArray[np.float64]]: ...
     def dissipated_energy(self, tire: str) -> HeatEnergies: ...
     def work(self) -> dict[str, float]: ...

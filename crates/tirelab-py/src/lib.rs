@@ -798,6 +798,43 @@ impl BikeStepper {
         Ok(crash.map(|c| (c.t, c.reason.clone())))
     }
 
+    /// The bike's forces without its rider at the state MuJoCo computed
+    /// (after `mj_fwdVelocity`) with the tires at the contact slips
+    /// `contact_slips` ((kappa', alpha') front, rear) and the drive torque
+    /// `wheel_torque` (N m, 0 or more) into `xfrc_applied` (`qfrc_applied`
+    /// is the caller's); nothing is stepped. Returns the contact slips'
+    /// rates (1/s) and the wheels' own slips, each ((kappa, alpha) front, rear).
+    #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::type_complexity)]
+    fn forces_at_contact_slips(
+        &self,
+        xpos: PyReadonlyArray2<'_, f64>,
+        xmat: PyReadonlyArray2<'_, f64>,
+        xipos: PyReadonlyArray2<'_, f64>,
+        cvel: PyReadonlyArray2<'_, f64>,
+        subtree_com: PyReadonlyArray2<'_, f64>,
+        qvel: PyReadonlyArray1<'_, f64>,
+        mut xfrc_applied: PyReadwriteArray2<'_, f64>,
+        contact_slips: [[f64; 2]; 2],
+        wheel_torque: f64,
+    ) -> PyResult<([[f64; 2]; 2], [[f64; 2]; 2])> {
+        let n = body_count(&xpos)?;
+        let states = body_states(&xpos, &xmat, &xipos, &cvel, &subtree_com, &qvel, n)?;
+        let (bodies, dofs, _) = self.bike.extent();
+        if n < bodies || states.qvel.len() < dofs {
+            return Err(value_error(format!(
+                "the arrays are smaller than the bike's model: {n} bodies, {} dofs; it reads {bodies}, {dofs}",
+                states.qvel.len()
+            )));
+        }
+        let xfrc = xfrc_applied.as_slice_mut().map_err(|_| value_error("xfrc_applied: not a C-contiguous array"))?;
+        if xfrc.len() != 6 * n {
+            return Err(value_error("xfrc_applied: not 6 per body"));
+        }
+        let out = self.bike.forces_at_contact_slips(&states, contact_slips, wheel_torque, xfrc).map_err(step_error)?;
+        Ok((out.rates, out.wheel_slips))
+    }
+
     /// The recorded channels: the vehicle's (VEHICLE_CHANNELS) and each
     /// tire's (RIDE_TIRE_CHANNELS), one row per record.
     fn records<'py>(&self, py: Python<'py>) -> [Bound<'py, PyArray1<f64>>; 3] {

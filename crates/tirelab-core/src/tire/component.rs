@@ -65,6 +65,11 @@ impl TireOutput {
     }
 }
 
+/// The wheel's sliding speed at its slips, m/s (what the grip curve reads).
+fn slide_speed(w: &WheelState) -> f64 {
+    w.vx.abs() * (w.slip_ratio.powi(2) + w.slip_angle.tan().powi(2)).sqrt()
+}
+
 /// Longest step one call may take, s.
 pub const MAX_STEP: f64 = 3600.0;
 
@@ -211,6 +216,15 @@ impl TireComponent {
         Ok(())
     }
 
+    /// The Magic Formula's output at the wheel state `w` with the contact
+    /// slips (kappa', alpha'), at the grip and pressure the tire has now (its
+    /// grip layer's temperature and inner air as they stand, the road's grip
+    /// factor, the wheel's sliding speed), advancing nothing: the tire of a
+    /// linearization, its thermal state frozen. None for the brush.
+    pub fn mf_at_contact_slips(&self, w: &WheelState, contact_slips: (f64, f64)) -> Option<crate::mechanics::mf::MfOutput> {
+        self.mechanics.mf_at_contact_slips(w, contact_slips, self.grip_factor(slide_speed(w)), self.p_gauge)
+    }
+
     /// Advances the tire by `dt` at the wheel state `w` (held over the step).
     pub fn step(&mut self, w: &WheelState, dt: f64) -> Result<&TireOutput, StepError> {
         self.step_spinning(w, None, dt)
@@ -260,8 +274,7 @@ impl TireComponent {
 
     /// The mechanics over `h` within one thermal step; gathers them for it.
     fn segment(&mut self, w: &WheelState, h: f64) -> Result<(MechanicsOutput, f64, Option<Patch>), StepError> {
-        let slide_speed = w.vx.abs() * (w.slip_ratio.powi(2) + w.slip_angle.tan().powi(2)).sqrt();
-        let grip = self.grip_factor(slide_speed);
+        let grip = self.grip_factor(slide_speed(w));
         let patch = self.thermal.patch_at(w.fz, self.p_gauge, w.camber)?;
         let c = Contact { grip, p_gauge: self.p_gauge, patch, radius: self.radius, normal_spin: self.normal_spin };
         let o = self.mechanics.advance(w, &c, h);

@@ -119,6 +119,14 @@ fn sliding_power(o: &MfOutput, kappa: f64, alpha: f64, v: f64, normal_spin: f64)
     (o.fx * kappa * v - o.fy * alpha.tan() * v - o.mz * normal_spin).max(0.0)
 }
 
+/// The Magic Formula's input at the wheel state `w` and gauge pressure
+/// `p_gauge`: the wheel's slips, and its spin from its own slip (not a lagged
+/// contact slip).
+fn mf_input(mf: &MagicFormula, mode: Mode, w: &WheelState, p_gauge: f64) -> MfInput {
+    let omega = mf.spin(w.fz, w.vx, w.slip_ratio, p_gauge, mode).1;
+    MfInput { fz: w.fz, kappa: w.slip_ratio, alpha: w.slip_angle, gamma: w.camber, vx: w.vx, pressure: p_gauge, omega: Some(omega) }
+}
+
 /// The mechanics of a tire stepped in time: substeps, slip relaxation and
 /// the heat they dissipate. The one stepping code of the core.
 pub struct Mechanics {
@@ -181,6 +189,23 @@ impl Mechanics {
         }
     }
 
+    /// The Magic Formula's output at the wheel state `w` with the contact
+    /// slips `contact_slips` (kappa', alpha') in place of the wheel's, as a
+    /// substep evaluates it (its input, `grip` on the file's LMUX and LMUY,
+    /// gauge pressure `p_gauge`) but advancing nothing: the relaxed tire at a
+    /// given slip state, for a linearization. None for the brush.
+    pub fn mf_at_contact_slips(&self, w: &WheelState, contact_slips: (f64, f64), grip: f64, p_gauge: f64) -> Option<MfOutput> {
+        let Model::Mf { mf, mode, lmu, .. } = &self.model else {
+            return None;
+        };
+        let mut mf = MagicFormula::clone(mf);
+        let p = mf.params_mut();
+        p.lmux = lmu.0 * grip;
+        p.lmuy = lmu.1 * grip;
+        let input = MfInput { kappa: contact_slips.0, alpha: contact_slips.1, ..mf_input(&mf, *mode, w, p_gauge) };
+        Some(mf.evaluate(&input, *mode))
+    }
+
     /// Longest substep at this wheel state.
     fn max_substep(&self, w: &WheelState) -> f64 {
         let mut h = self.rates.mechanics_dt;
@@ -223,17 +248,7 @@ impl Mechanics {
                     p.lmux = lmu.0 * c.grip;
                     p.lmuy = lmu.1 * c.grip;
                 }
-                // The wheel's spin from its own slip (not the lagged contact slip).
-                let omega = mf.spin(w.fz, w.vx, w.slip_ratio, c.p_gauge, *mode).1;
-                let input = MfInput {
-                    fz: w.fz,
-                    kappa: w.slip_ratio,
-                    alpha: w.slip_angle,
-                    gamma: w.camber,
-                    vx: w.vx,
-                    pressure: c.p_gauge,
-                    omega: Some(omega),
-                };
+                let input = mf_input(mf, *mode, w, c.p_gauge);
                 let input = match relax {
                     Some(r) => r.advance(&input, h, sigma.0, sigma.1),
                     None => input,

@@ -39,7 +39,7 @@ mod config;
 mod mechanics;
 mod series;
 #[cfg(test)]
-mod testing;
+pub(crate) mod testing;
 
 pub use component::{TireComponent, TireOutput, TirePair, TireState, MAX_STEP};
 pub use config::{CoupledConfig, GripCurve, MechanicsConfig};

@@ -201,6 +201,22 @@ impl Ledger {
     }
 }
 
+/// What `BikeModel::forces_at_contact_slips` gives besides the forces,
+/// per wheel (front, rear).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactSlipRates {
+    /// The contact slips' rates (kappa', alpha'), 1/s: first-order
+    /// relaxation, `|vx| / sigma (slip - slip')` with the relaxation lengths
+    /// of the Magic Formula there; 0 in the air.
+    pub rates: [[f64; 2]; 2],
+    /// The wheel's own (kinematic) slips (kappa, alpha) at the state; 0 in the air.
+    pub wheel_slips: [[f64; 2]; 2],
+}
+
+/// Passes of the load and the tire's forces at a given slip state (the
+/// load-deflection law reads the forces): `forces_at_contact_slips`.
+const LOAD_PASSES: usize = 2;
+
 /// Why a ride ended early.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Crash {
@@ -487,6 +503,70 @@ impl BikeModel {
         Ok(self.crash.as_ref())
     }
 
+    /// The forces of the bike without its rider, at a state of its
+    /// multibody and of its tires' contact slips: what a linearization of
+    /// the running bike differentiates. Each tire's Magic Formula (its mode,
+    /// and the grip and pressure the tire has now: the thermal state frozen)
+    /// evaluated at the wheel's load, camber, speed and spin with the contact
+    /// slips `contact_slips` (front, rear: kappa', alpha') in place of the
+    /// wheel's; the chain's pull for the drive torque `wheel_torque` at the
+    /// rear wheel (N m, 0 or more); aero. No steering torque, no brakes, no
+    /// upper-body command: `qfrc_applied` is the caller's (zero for the
+    /// open-loop bike). Into `xfrc_applied` (the rows of the frame and the
+    /// wheels are overwritten); nothing is stepped or recorded.
+    pub fn forces_at_contact_slips(&self, s: &BodyStates, contact_slips: [[f64; 2]; 2], wheel_torque: f64, xfrc_applied: &mut [f64]) -> Result<ContactSlipRates, StepError> {
+        let t = self.time;
+        if s.qvel.iter().chain(s.xpos.iter()).chain(contact_slips.iter().flatten()).any(|v| !v.is_finite()) {
+            return Err(StepError { t, message: "the state is not finite".into() });
+        }
+        if !(wheel_torque.is_finite() && wheel_torque >= 0.0) {
+            return Err(StepError { t, message: format!("wheel_torque = {wheel_torque}: a drive torque, finite and 0 or more") });
+        }
+        let frame = self.cfg.rear_frame_body;
+        for body in [frame, self.front.wheel.link.body, self.rear.wheel.link.body] {
+            xfrc_applied[6 * body..6 * body + 6].fill(0.0);
+        }
+        let mut out = ContactSlipRates::default();
+        for (i, w) in [&self.front, &self.rear].into_iter().enumerate() {
+            let slips = (contact_slips[i][0], contact_slips[i][1]);
+            // The load-deflection law reads the tire's Fx and Fy (Q_FCX,
+            // Q_FCY): the load on no forces, then on the forces found there
+            // (exact when those terms are 0, as for the shipped tires; a ride
+            // reads the last step's).
+            let mut forces = (0.0, 0.0);
+            let mut eval = None;
+            for _ in 0..LOAD_PASSES {
+                let on = wheel_on_road(w, s, &self.road, forces)?;
+                let o = if on.contact.is_some() && on.fz > 0.0 {
+                    let o = w.tire.mf_at_contact_slips(&on.state, slips).ok_or_else(|| StepError {
+                        t,
+                        message: "the tire's mechanics have no contact slips (a brush): only a Magic Formula tire is linearized".into(),
+                    })?;
+                    forces = (o.fx, o.fy);
+                    Some(o)
+                } else {
+                    None
+                };
+                eval = Some((on, o));
+            }
+            let Some((on, o)) = eval else { unreachable!("LOAD_PASSES > 0") };
+            let Some(o) = o else { continue };
+            let state = on.state;
+            let v = state.vx.abs();
+            let rate = |slip: f64, contact: f64, sigma: f64| if sigma > 0.0 { v / sigma * (slip - contact) } else { 0.0 };
+            out.rates[i] = [rate(state.slip_ratio, slips.0, o.sigma_x), rate(state.slip_angle, slips.1, o.sigma_y)];
+            out.wheel_slips[i] = [state.slip_ratio, state.slip_angle];
+            for wrench in tire_wrenches(s, w.wheel.link.body, &on, TireForces { fx: o.fx, fy: o.fy, mx: o.mx, my: o.my, mz: o.mz }) {
+                wrench.add_to(xfrc_applied);
+            }
+        }
+        let chain = chain_pull(s, self.rear.wheel.link.body, frame, &self.cfg.drive, wheel_torque);
+        for wrench in chain.iter().chain([&self.aero(s)]) {
+            wrench.add_to(xfrc_applied);
+        }
+        Ok(out)
+    }
+
     /// The chain's pull along its upper run, from the rear sprocket's top
     /// to the gearbox sprocket's: on the rear wheel at the one, on the
     /// frame at the other.
@@ -582,39 +662,59 @@ impl BikeModel {
     }
 }
 
-/// One wheel's tire over the step: the contact, the load from the tire's
-/// radial stiffness and damping (its Magic Formula) at the wheel's spin,
-/// the slips at its effective rolling radius, the tire component stepped;
-/// its slip forces, its normal force and its other moments, as wrenches.
-fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result<(Option<Contact>, [Wrench; 3]), StepError> {
+/// A wheel on the road at the state: its contact (None: the wheel lies
+/// flat), load, rolling radius and the wheel state its tire sees.
+struct OnRoad {
+    contact: Option<Contact>,
+    /// The wheel's centre, m.
+    centre: Vec3,
+    fz: f64,
+    /// The rolling radius of the slip (effective, at the camber), m; the
+    /// wheel's last one in the air.
+    rolling_radius: f64,
+    state: WheelState,
+}
+
+/// A wheel's contact with the road, its load from the tire's radial
+/// stiffness and damping (its Magic Formula, the load-deflection law reading
+/// the tire's forces `forces`, Fx and Fy) at the wheel's spin, and its slips
+/// at the effective rolling radius.
+fn wheel_on_road(w: &TiredWheel, s: &BodyStates, road: &Road, forces: (f64, f64)) -> Result<OnRoad, StepError> {
     let pose = s.wheel(w.wheel.link);
     let c = contact(&w.wheel.geometry, &pose, road);
     let p_gauge = w.tire.output().state.p_gauge;
     let Some(mf) = w.tire.mechanics().mf() else {
         return Err(StepError { t: w.tire.time(), message: "the tire has no Magic Formula".into() });
     };
-    let (fz, state) = match &c {
+    Ok(match &c {
         Some(c) => {
             let u = MfInput { fz: 0.0, kappa: 0.0, alpha: 0.0, gamma: c.camber, vx: c.vx, pressure: p_gauge, omega: Some(c.spin) };
-            let fz = mf.normal_load(&u, c.deflection, c.rate, w.forces.0, w.forces.1);
+            let fz = mf.normal_load(&u, c.deflection, c.rate, forces.0, forces.1);
             // The Magic Formula's effective rolling radius, less what the
             // crown's camber takes off the rolling radius.
             let re = mf.effective_radius(fz, p_gauge, c.spin) - c.camber_radius_drop(w.wheel.geometry.crown_radius);
-            w.rolling_radius = re;
-            (fz, WheelState { fz, vx: c.vx, slip_ratio: c.slip_ratio(re), slip_angle: c.slip_angle(), camber: c.camber, ..w.state })
+            let state = WheelState { fz, vx: c.vx, slip_ratio: c.slip_ratio(re), slip_angle: c.slip_angle(), camber: c.camber, ..w.state };
+            OnRoad { contact: Some(*c), centre: pose.centre, fz, rolling_radius: re, state }
         }
-        None => (0.0, WheelState { fz: 0.0, ..w.state }),
-    };
-    w.state = state;
-    let normal_spin = c.map(|c| {
-        let om = s.angular_velocity(w.wheel.link.body);
-        om[0] * c.z[0] + om[1] * c.z[1] + om[2] * c.z[2]
-    });
-    let o = w.tire.step_spinning(&w.state, normal_spin, dt)?.mechanics;
-    w.forces = (o.fx, o.fy);
-    let body = w.wheel.link.body;
+        None => OnRoad { contact: None, centre: pose.centre, fz: 0.0, rolling_radius: w.rolling_radius, state: WheelState { fz: 0.0, ..w.state } },
+    })
+}
+
+/// What a tire gives the wheel: forces Fx, Fy and moments Mx, My, Mz in the contact frame.
+#[derive(Debug, Clone, Copy, Default)]
+struct TireForces {
+    fx: f64,
+    fy: f64,
+    mx: f64,
+    my: f64,
+    mz: f64,
+}
+
+/// The tire's forces on the wheel as wrenches: its slip forces, its normal
+/// force and its other moments (none in the air or unloaded).
+fn tire_wrenches(s: &BodyStates, body: usize, on: &OnRoad, o: TireForces) -> [Wrench; 3] {
     let none = Wrench { body, ..Default::default() };
-    let wrenches = match (&c, fz > 0.0) {
+    match (&on.contact, on.fz > 0.0) {
         (Some(c), true) => {
             // Fz and Fy at the contact point; Fx at the slip point, moved from
             // it along the wheel's radial direction to the rolling radius from
@@ -622,17 +722,33 @@ fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result
             // road): the point whose velocity is the longitudinal slip velocity
             // vx - omega Re (Pacejka 2012, sec. 2.2), so that the work of Fx is
             // the slip's.
-            let depth: f64 = (0..3).map(|i| (c.point[i] - pose.centre[i]) * c.radial[i]).sum();
-            let slip_point: Vec3 = std::array::from_fn(|i| c.point[i] - (depth - w.rolling_radius) * c.radial[i]);
+            let depth: f64 = (0..3).map(|i| (c.point[i] - on.centre[i]) * c.radial[i]).sum();
+            let slip_point: Vec3 = std::array::from_fn(|i| c.point[i] - (depth - on.rolling_radius) * c.radial[i]);
             let fx = Wrench::at_point(s, body, std::array::from_fn(|i| o.fx * c.x[i]), slip_point);
             let fy = Wrench::at_point(s, body, std::array::from_fn(|i| o.fy * c.y[i]), c.point).with_couple(std::array::from_fn(|i| o.mz * c.z[i]));
             let slip = Wrench { force: std::array::from_fn(|i| fx.force[i] + fy.force[i]), torque: std::array::from_fn(|i| fx.torque[i] + fy.torque[i]), body };
-            let normal = Wrench::at_point(s, body, std::array::from_fn(|i| fz * c.z[i]), c.point);
-            [slip, normal, Wrench { body, ..Default::default() }.with_couple(std::array::from_fn(|i| o.mx * c.x[i] + o.my * c.y[i]))]
+            let normal = Wrench::at_point(s, body, std::array::from_fn(|i| on.fz * c.z[i]), c.point);
+            [slip, normal, none.with_couple(std::array::from_fn(|i| o.mx * c.x[i] + o.my * c.y[i]))]
         }
         _ => [none; 3],
-    };
-    Ok((c, wrenches))
+    }
+}
+
+/// One wheel's tire over the step: the wheel on the road (load on the last
+/// step's forces), the tire component stepped; its slip forces, its normal
+/// force and its other moments, as wrenches.
+fn step_tire(w: &mut TiredWheel, s: &BodyStates, road: &Road, dt: f64) -> Result<(Option<Contact>, [Wrench; 3]), StepError> {
+    let on = wheel_on_road(w, s, road, w.forces)?;
+    w.state = on.state;
+    w.rolling_radius = on.rolling_radius;
+    let normal_spin = on.contact.map(|c| {
+        let om = s.angular_velocity(w.wheel.link.body);
+        om[0] * c.z[0] + om[1] * c.z[1] + om[2] * c.z[2]
+    });
+    let o = w.tire.step_spinning(&w.state, normal_spin, dt)?.mechanics;
+    w.forces = (o.fx, o.fy);
+    let forces = TireForces { fx: o.fx, fy: o.fy, mx: o.mx, my: o.my, mz: o.mz };
+    Ok((on.contact, tire_wrenches(s, w.wheel.link.body, &on, forces)))
 }
 
 /// The chain's pull for a drive torque `torque` at the rear wheel, along
@@ -678,6 +794,116 @@ fn cross(a: Vec3, b: Vec3) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mechanics::mf::Mode;
+
+    /// A bike of four bodies (world, frame, front and rear wheel, each
+    /// wheel its own body), both wheels on the fixture tire, running
+    /// straight at `V` along x with each wheel pressed 6 mm into the road
+    /// and spinning at `omega` (rad/s, front and rear); no rider commands.
+    const V: f64 = 20.0;
+    const R0: f64 = 0.3149;
+
+    fn bike() -> BikeModel {
+        use crate::tire::testing::{config, mf, thermal};
+        let wheel = |body: usize, spin_dof: usize| serde_json::json!({"body": body, "spin_dof": spin_dof, "unloaded_radius": R0, "crown_radius": 0.09});
+        let n = 2001;
+        let cfg = serde_json::json!({
+            "front": wheel(2, 9), "rear": wheel(3, 10), "rear_frame_body": 1,
+            "steer_dof": 6, "steer_qpos": 7, "fork_qpos": 8, "swingarm_qpos": 9, "fork_dof": 7, "swingarm_dof": 8,
+            "fork_damping": 0.0, "swingarm_damping": 0.0, "upper_body": null,
+            "drive": {"gearbox_sprocket_centre": [0.2, 0.0, 0.0], "gearbox_sprocket_radius": 0.035, "rear_sprocket_radius": 0.11, "max_wheel_torque": 600.0},
+            "brakes": {"front_share": 0.7, "max_wheel_torque": 800.0},
+            "aero": {"drag_area": 0.3, "lift_area": 0.0, "air_density": 1.225, "centre_of_pressure": [0.0, 0.0, 0.0]},
+            "path": {"ds": 0.1, "x": (0..n).map(|i| 0.1 * i as f64).collect::<Vec<_>>(), "y": vec![0.0; n], "speed": vec![V; n]},
+            "gains": {"preview": 1.0, "min_preview_distance": 4.0, "roll": 0.0, "roll_rate": 0.0, "steer_rate": 0.0, "speed": 0.0,
+                      "speed_integral": 0.0, "speed_preview": 0.5, "max_lean": 1.0, "body_lean": 0.0, "max_body_lean": 0.5},
+            "t_air": 298.15, "t_track": 308.15, "road_grip": 1.0, "gravity": 9.81, "crash_roll": 1.2, "max_path_error": 5.0,
+            "record_interval": 0.01,
+        });
+        let cfg: BikeConfig = serde_json::from_value(cfg).unwrap();
+        let tire = || TireComponent::new(thermal(0.1), config(mf(true), true)).unwrap();
+        BikeModel::new(cfg, tire(), tire()).unwrap()
+    }
+
+    /// The state arrays (xpos, xipos, xmat, cvel, qvel) of that bike, the
+    /// rear wheel `rear_lift` m above where it is pressed in.
+    fn states(omega: [f64; 2], rear_lift: f64) -> [Vec<f64>; 5] {
+        let h = R0 - 0.006;
+        let xpos = vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.65, 0.0, h, -0.65, 0.0, h + rear_lift];
+        let eye = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let xmat: Vec<f64> = (0..4).flat_map(|_| eye).collect();
+        // cvel: [w; v of the body's point at the root's centre of mass (0, 0, 0.5)].
+        let mut cvel = vec![0.0; 24];
+        cvel[9] = V;
+        for (body, w) in [(2, omega[0]), (3, omega[1])] {
+            let r = [0.0 - xpos[3 * body], 0.0, 0.5 - xpos[3 * body + 2]];
+            cvel[6 * body + 1] = w;
+            // v_c + w x r with w = (0, w, 0): (w r_z, 0, -w r_x).
+            cvel[6 * body + 3] = V + w * r[2];
+            cvel[6 * body + 5] = -w * r[0];
+        }
+        let mut qvel = vec![0.0; 11];
+        qvel[0] = V;
+        qvel[9] = omega[0];
+        qvel[10] = omega[1];
+        [xpos.clone(), xpos, xmat, cvel, qvel]
+    }
+
+    fn body_states(a: &[Vec<f64>; 5]) -> BodyStates<'_> {
+        BodyStates { xpos: &a[0], xipos: &a[1], xmat: &a[2], cvel: &a[3], root_com: [0.0, 0.0, 0.5], qvel: &a[4] }
+    }
+
+    /// At the contact slips the wheels have, the rates are zero and the
+    /// forces are those the ride's step gives once its tires have relaxed
+    /// (the same state held); a contact slip offset relaxes at |vx| / sigma
+    /// with sigma = Kxk / Cx and Kya / Cy of the Magic Formula at the load;
+    /// a wheel in the air has no force and no rate.
+    #[test]
+    fn forces_at_the_contact_slips_are_the_relaxed_tires_and_the_offsets_relax_at_vx_over_sigma() {
+        let mut b = bike();
+        let a = states([V / 0.31 * 1.002, V / 0.31 * 1.01], 0.0);
+        let s = body_states(&a);
+        let mut xfrc = vec![0.0; 24];
+        let out = b.forces_at_contact_slips(&s, [[0.0; 2]; 2], 0.0, &mut xfrc).unwrap();
+        let slips = out.wheel_slips;
+        assert!(slips[0][0] > 0.0 && slips[1][0] > slips[0][0] && slips[0][1] == 0.0 && slips[1][1] == 0.0, "{slips:?}");
+        let at = b.forces_at_contact_slips(&s, slips, 0.0, &mut xfrc).unwrap();
+        assert_eq!(at.rates, [[0.0; 2]; 2]);
+        assert_eq!(at.wheel_slips, slips);
+        // The ride's step at the same state, many times: its tires start at the wheel's slips.
+        let (mut qfrc, mut ride) = (vec![0.0; 11], vec![0.0; 24]);
+        for _ in 0..20 {
+            b.step(&s, &[0.0; 12], &mut qfrc, &mut ride, 1e-3).unwrap();
+        }
+        for i in 12..24 {
+            assert!((ride[i] - xfrc[i]).abs() <= 1e-9 * xfrc[i].abs().max(1.0), "entry {i}: {} vs {}", ride[i], xfrc[i]);
+        }
+        assert!(xfrc[14] > 500.0 && xfrc[12] > 10.0, "the front carries load and is driven by its slip: {:?}", &xfrc[12..18]);
+        // Offsets: each contact slip relaxes towards the wheel's at |vx| / sigma.
+        let (dk, da) = (0.01, 0.02);
+        let off = b.forces_at_contact_slips(&s, [[slips[0][0] + dk, da], [slips[1][0], -da]], 0.0, &mut xfrc).unwrap();
+        // sigma at each wheel's load (its spin enters the load law).
+        let sigma = |i: usize| {
+            let mf = b.tire(i == 1).mechanics().mf().unwrap();
+            let u = MfInput { fz: 0.0, kappa: 0.0, alpha: 0.0, gamma: 0.0, vx: V, pressure: b.tire(i == 1).output().state.p_gauge, omega: Some(a[4][9 + i]) };
+            let fz = mf.normal_load(&u, 0.006, 0.0, 0.0, 0.0);
+            let (kxk, kya, _) = mf.slip_stiffnesses(&MfInput::at(fz, V, u.pressure), Mode::default());
+            let p = mf.params();
+            (kxk / p.longitudinal_stiffness, -kya / p.lateral_stiffness)
+        };
+        let ((sx, sy), (_, sy_rear)) = (sigma(0), sigma(1));
+        assert!((off.rates[0][0] / (-V / sx * dk) - 1.0).abs() < 1e-9, "{:?}; sigma_x {sx}", off.rates);
+        assert!((off.rates[0][1] / (-V / sy * da) - 1.0).abs() < 1e-9, "{:?}; sigma_y {sy}", off.rates);
+        assert!((off.rates[1][1] / (V / sy_rear * da) - 1.0).abs() < 1e-9 && off.rates[1][0] == 0.0, "{:?}", off.rates);
+        // The rear wheel lifted 1 cm: in the air.
+        let a = states([V / 0.31, V / 0.31], 0.01);
+        let air = b.forces_at_contact_slips(&body_states(&a), [[0.01, 0.02]; 2], 0.0, &mut xfrc).unwrap();
+        assert_eq!((air.rates[1], air.wheel_slips[1]), ([0.0; 2], [0.0; 2]));
+        assert_eq!(&xfrc[18..24], &[0.0; 6]);
+        assert!(air.rates[0][0] != 0.0);
+        // Only a drive torque.
+        assert!(b.forces_at_contact_slips(&s, slips, -1.0, &mut xfrc).is_err());
+    }
 
     /// A frame at the origin (world axes), the rear axle 0.5 m behind and
     /// 0.1 m below the gearbox sprocket: the pull lies along a line tangent
