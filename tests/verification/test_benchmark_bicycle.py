@@ -95,9 +95,3 @@ def test_weave_and_capsize_speeds(bike):
     assert brentq(weave, 4.0, 4.6, xtol=1e-6) == pytest.approx(SPEEDS["weave"], abs=1e-3)
     assert brentq(capsize, 5.8, 6.3, xtol=1e-6) == pytest.approx(SPEEDS["capsize"], abs=1e-3)
 
-
-def test_a_full_bike_is_not_linearized_yet():
-    from tirelab.errors import ParameterError
-
-    with pytest.raises(ParameterError, match="pre_moto3 rolls on tires"):
-        eigenvalues("pre_moto3", 10.0)

@@ -16,15 +16,28 @@ its contact modes, which the constraint of Meijaard et al. (2007) does not
 have, are faster than `CONTACT_MODE_RATE` and left out; the rest converge
 to the constrained bike's eigenvalues as 1/stiffness and 1/creep
 (docs/validation.md).
+
+A full bike rolls on its tires (`OnTires`): the state adds each tire's
+contact slips (kappa', alpha'), which relax to the wheel's slips at first
+order (`|vx| / sigma (slip - slip')`, the relaxation lengths of the Magic
+Formula), and the tires' forces are their Magic Formula's at the contact
+slips, the load from the tire's radial stiffness. Its straight running is
+driven: the drive torque that holds the speed against rolling resistance
+and drag is one more unknown. The lateral block adds the rider's upper body
+(its lean and lean rate, when the bike has one) and both alpha'. The
+rider is left out (free bars, no lean command); the tires' thermal state
+is frozen at their initial state (grip and pressure as they start).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from dataclasses import dataclass
+
 from .. import contract as core
 from ..errors import ParameterError
-from ..units import si
+from ..units import Quantity, si
 from .bike import Bike
 from .multibody import Multibody
 
@@ -97,33 +110,256 @@ def state_matrix(mb: Multibody, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarra
     return a
 
 
-def lateral_block(mb: Multibody, a: np.ndarray, speed: float) -> np.ndarray:
-    """The lateral motion's state matrix, in (roll, steer, heading-relative
-    sideways velocity, roll rate, yaw rate, steer rate)."""
+def _heading_transform(mb: Multibody, qpos: np.ndarray, qvel: np.ndarray, n: int) -> np.ndarray:
+    """The change of coordinates that makes the heading one coordinate:
+    turning the whole bike about the road normal by `h` moves the rear
+    frame's tangent angles by `h R^T e_z` (R its orientation: at a pitched
+    frame the yaw and the roll angle both change) and its velocity by `h e_z
+    x v`. In the new coordinates the yaw dof's entry is `h`, the roll's and
+    pitch's are taken at constant heading, and the velocities are relative
+    to the heading (`v_y' = v_y - V h`): the heading and the sideways
+    position then leave every force unchanged and drop out."""
     nv, dof = mb.model.nv, mb.dof
-    t = np.eye(2 * nv)
-    t[nv + dof["y"], dof["yaw"]] = -speed  # v_y' = v_y - V psi
+    rot = np.empty(9)
+    mb.mujoco.mju_quat2Mat(rot, qpos[3:7])
+    axis = rot.reshape(3, 3).T @ np.array([0.0, 0.0, 1.0])
+    t = np.eye(n)
+    yaw = dof["yaw"]
+    t[dof["roll"], yaw] = -axis[0] / axis[2]
+    t[dof["pitch"], yaw] = -axis[1] / axis[2]
+    t[yaw, yaw] = 1.0 / axis[2]
+    t[nv + dof["x"], yaw] = qvel[dof["y"]] / axis[2]
+    t[nv + dof["y"], yaw] = -qvel[dof["x"]] / axis[2]
+    return t
+
+
+def lateral_block(mb: Multibody, a: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, extra: list[int] = ()) -> np.ndarray:
+    """The lateral motion's state matrix, in (roll, steer, [body lean],
+    heading-relative sideways velocity, roll rate, yaw rate, steer rate,
+    [body lean rate], and the states `extra`), from the state matrix `a` of
+    (dq, qvel, ...) at straight running (qpos, qvel)."""
+    t = _heading_transform(mb, qpos, qvel, a.shape[0])
     a = t @ a @ np.linalg.inv(t)
-    keep = [dof["roll"], dof["steer"], nv + dof["y"], nv + dof["roll"], nv + dof["yaw"], nv + dof["steer"]]
+    keep = _lateral(mb, extra)
     return a[np.ix_(keep, keep)]
 
 
-def eigenvalues(bike: Bike | str, speed, *, contact: core.RigidRolling = BENCHMARK_CONTACT) -> np.ndarray:
+def _lateral(mb: Multibody, extra) -> list[int]:
+    """The lateral block's entries of the state (dq, qvel, ...)."""
+    nv, dof = mb.model.nv, mb.dof
+    lean = ["body_lean"] if "body_lean" in dof else []
+    return [dof[k] for k in ("roll", "steer", *lean)] + [nv + dof[k] for k in ("y", "roll", "yaw", "steer", *lean)] + list(extra)
+
+
+def _sorted(lam: np.ndarray) -> np.ndarray:
+    return lam[np.lexsort((lam.imag, lam.real))]
+
+
+def eigenvalues(bike: Bike | str, speed, *, contact: core.RigidRolling = BENCHMARK_CONTACT,
+                initial_temperature: Quantity = "25 degC", road_grip: float = 1.0) -> np.ndarray:
     """Eigenvalues (1/s, complex, sorted by real part then imaginary part)
     of the lateral motion linearized about straight running at `speed`;
-    a benchmark bike's wheels roll on `contact`.
+    a benchmark bike's wheels roll on `contact`, a full bike on its tires
+    (their thermal state frozen at `initial_temperature`, on a road of
+    `road_grip`; the rider's bars free, no lean command).
 
     >>> eigenvalues("meijaard_benchmark", "5 m/s")  # weave pair, capsize, castering
+    >>> eigenvalues("pre_moto3", "20 m/s")  # weave, wobble, capsize, the upper body's sway, tire relaxation
     """
     bike = Bike.load(bike) if isinstance(bike, str) else bike
     v = si(speed, "m/s", "speed")
     if not (v >= 0 and np.isfinite(v)):
         raise ParameterError(f"speed = {speed}: must be a finite speed, 0 or more")
-    if bike.spec.model != "benchmark":
-        raise ParameterError(f"eigenvalues: {bike.name} rolls on tires, whose states the linearization does not "
-                             "take yet; only benchmark bikes (rigid rolling) are linearized")
+    if bike.spec.model == "full":
+        if not v > 0:
+            raise ParameterError(f"speed = {speed}: a bike on tires is linearized rolling, above 0")
+        tires = OnTires(bike, v, initial_temperature=initial_temperature, road_grip=road_grip)
+        return _sorted(np.linalg.eigvals(tires.lateral_block(tires.straight_running())))
     mb = Multibody(bike, contact=contact)
     qpos, qvel = straight_running(mb, v, contact.stiffness)
-    lam = np.linalg.eigvals(lateral_block(mb, state_matrix(mb, qpos, qvel), v))
+    lam = np.linalg.eigvals(lateral_block(mb, state_matrix(mb, qpos, qvel), qpos, qvel))
     lam = lam[np.abs(lam) < CONTACT_MODE_RATE]
-    return lam[np.lexsort((lam.imag, lam.real))]
+    return _sorted(lam)
+
+
+def _alphas(nv: int) -> list[int]:
+    """Where alpha' front and rear are in a bike on tires' state (dq, qvel, slips)."""
+    return [2 * nv + 1, 2 * nv + 3]
+
+
+@dataclass(frozen=True)
+class Steps:
+    """Central-difference steps of a bike on tires: positions (m, rad),
+    velocities (m/s, rad/s) and contact slips (-, rad).
+
+    No stiff contact limits them now (the tire's radial stiffness, 1.9e5
+    N/m, is in-plane and its static deflection is 6 mm): they are set by
+    truncation against round-off. Velocities and slips have smooth forces
+    (second order: the slips' entries move by 5e-9 of themselves at 1e-5,
+    the velocities' by 1e-11; the inertial and aerodynamic terms are
+    quadratic, exact for central differences), so velocities take a larger
+    step. Positions meet a kink: the Magic Formula's cornering stiffness
+    goes as 1 - PKY3 |gamma| (PKY3 = 0.25 in the shipped tires), so the
+    relaxation length sigma_y = Kya / Cy has a corner at zero camber and
+    the slip-angle rate against steer (the front camber follows it) an
+    error of about 0.08 h (first order): 8e-8 at 1e-6. Below 1e-7 round-off
+    takes over (6e-8 1/s on the capsize root). The eigenvalues change by
+    less than 5e-7 of themselves when the steps grow tenfold, 1e-6 1/s
+    when they shrink tenfold (tests/verification)."""
+
+    position: float = 1e-6
+    velocity: float = 1e-5
+    slip: float = 1e-6
+
+
+TIRE_STEPS = Steps()
+
+
+@dataclass
+class Running:
+    """Straight running on tires: qpos, qvel, the contact slips (kappa',
+    alpha' front, then rear) and the drive torque at the rear wheel, N m."""
+
+    qpos: np.ndarray
+    qvel: np.ndarray
+    slips: np.ndarray
+    torque: float
+
+
+class OnTires:
+    """A full bike on its tires for the linearization: its multibody (no
+    contact: the road acts through the tires) and the core's bike
+    (`rides._stepper`, on a straight at `speed`), whose forces at a state of
+    the multibody and the contact slips (`derivatives`) are those of a ride
+    without its rider (no steering torque, no lean command) and with the
+    tires evaluated at the contact slips, advancing nothing. `gains` over
+    the rider's are for a ride stepped on the same objects (a test's)."""
+
+    def __init__(self, bike: Bike, speed: float, *, initial_temperature: Quantity = "25 degC", road_grip: float = 1.0,
+                 gains: dict | None = None, timestep: float = 1e-3):
+        from . import maneuvers, rides
+
+        self.bike = bike
+        self.speed = speed
+        self.mb = Multibody(bike, timestep=timestep)
+        t0 = si(initial_temperature, "K", "initial_temperature", positive=True)
+        ta, tt = si("25 degC", "K", "t_air"), si("35 degC", "K", "t_track")
+        self.stepper = rides._stepper(bike, self.mb, maneuvers.straight(length="1000 m", speed=speed), gains=gains,
+                                      t_air=ta, t_track=tt, initial_temperature=t0, ribs=None, thermal_dt="0.1 s",
+                                      record_interval=0.01, road_grip=road_grip)
+        self.nv = self.mb.model.nv
+
+    def forces(self, qpos: np.ndarray, qvel: np.ndarray, slips: np.ndarray, torque: float):
+        """Puts the state into MuJoCo's data and the bike's forces into its
+        `xfrc_applied` (`qfrc_applied` zero); the contact slips' rates and the
+        wheels' own slips (kappa, alpha front, then rear)."""
+        mj, m, d = self.mb.mujoco, self.mb.model, self.mb.data
+        d.qpos[:], d.qvel[:] = qpos, qvel
+        d.qfrc_applied[:] = 0.0
+        mj.mj_fwdPosition(m, d)
+        mj.mj_fwdVelocity(m, d)
+        rates, wheel = self.stepper.forces_at_contact_slips(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.qvel,
+                                                            d.xfrc_applied, slips.reshape(2, 2), torque)
+        return np.ravel(rates), np.ravel(wheel)
+
+    def derivatives(self, qpos: np.ndarray, qvel: np.ndarray, slips: np.ndarray, torque: float):
+        """qacc and the contact slips' rates at the state."""
+        rates, _ = self.forces(qpos, qvel, slips, torque)
+        self.mb.mujoco.mj_forward(self.mb.model, self.mb.data)
+        return self.mb.data.qacc.copy(), rates
+
+    def straight_running(self) -> Running:
+        """Upright, straight running at the speed: Newton's method on the
+        height, pitch, fork and swingarm strokes, both spins, both kappa'
+        and the drive torque, so that the forward, vertical, pitch,
+        suspension and spin accelerations and both kappa' rates vanish."""
+        mb, bike, v = self.mb, self.bike, self.speed
+        dof, nv = mb.dof, self.nv
+        from .rides import _vertical_stiffness
+
+        sv = bike.side_view
+        x_com, _ = bike.centre_of_mass
+        front_share = (x_com - sv.rear_axle[0]) / bike.wheelbase
+        sink = {end: share * bike.mass * 9.81 / _vertical_stiffness(bike.tires[end])
+                for end, share in (("front", front_share), ("rear", 1 - front_share))}
+        qpos = mb.model.qpos0.copy()
+        qpos[2] = -float(np.mean(list(sink.values())))
+        qvel = np.zeros(nv)
+        qvel[dof["x"]] = v
+        for end in ("front", "rear"):
+            qvel[dof[f"{end}_spin"]] = v / (bike.radii[end] - sink[end])
+        state = Running(qpos, qvel, np.zeros(4), 0.0)
+        positions = [dof[k] for k in ("z", "pitch", "fork", "swingarm")]
+        spins = [dof["front_spin"], dof["rear_spin"]]
+        rows = [dof["x"], *positions, *spins]
+        # Unknowns: the positions (m, rad), the spins (rad/s), kappa' front and rear, the torque (N m).
+        scale = np.array([1e-7] * 4 + [1e-6] * 2 + [1e-8] * 2 + [1e-3])
+
+        def moved(s: Running, u: np.ndarray) -> Running:
+            dq = np.zeros(nv)
+            dq[positions] = u[:4]
+            qv = s.qvel.copy()
+            qv[spins] += u[4:6]
+            slips = s.slips.copy()
+            slips[[0, 2]] += u[6:8]
+            return Running(mb.perturbed(s.qpos, dq), qv, slips, s.torque + u[8])
+
+        def residual(s: Running) -> np.ndarray:
+            qacc, rates = self.derivatives(s.qpos, s.qvel, s.slips, s.torque)
+            return np.concatenate([qacc[rows], rates[[0, 2]]])
+
+        for _ in range(50):
+            r = residual(state)
+            jac = np.empty((9, 9))
+            for k in range(9):
+                u = np.zeros(9)
+                u[k] = scale[k]
+                jac[:, k] = (residual(moved(state, u)) - r) / scale[k]
+            u = np.linalg.solve(jac, -r)
+            state = moved(state, u)
+            if np.max(np.abs(u / scale)) < 1e-5:
+                break
+        else:
+            raise ParameterError(f"eigenvalues: {bike.name} found no straight running at {v:g} m/s")
+        if state.torque < 0:
+            raise ParameterError(f"eigenvalues: {bike.name} at {v:g} m/s needs a braking torque to run steadily")
+        return state
+
+    def state_matrix(self, s: Running, steps: Steps = TIRE_STEPS) -> np.ndarray:
+        """d(dq, qvel, slips)/dt against (dq, qvel, slips) at `s`, by central
+        differences; the rear frame does not turn there, so the tangent
+        positions' rates are the velocities."""
+        nv = self.nv
+        n = 2 * nv + 4
+        a = np.zeros((n, n))
+        a[:nv, nv:2 * nv] = np.eye(nv)
+
+        def rates(qpos, qvel, slips):
+            qacc, r = self.derivatives(qpos, qvel, slips, s.torque)
+            return np.concatenate([qacc, r])
+
+        for i in range(nv):
+            dq = np.zeros(nv)
+            dq[i] = steps.position
+            a[nv:, i] = (rates(self.mb.perturbed(s.qpos, dq), s.qvel, s.slips)
+                         - rates(self.mb.perturbed(s.qpos, -dq), s.qvel, s.slips)) / (2 * steps.position)
+            dv = np.zeros(nv)
+            dv[i] = steps.velocity
+            a[nv:, nv + i] = (rates(s.qpos, s.qvel + dv, s.slips) - rates(s.qpos, s.qvel - dv, s.slips)) / (2 * steps.velocity)
+        for k in range(4):
+            ds = np.zeros(4)
+            ds[k] = steps.slip
+            a[nv:, 2 * nv + k] = (rates(s.qpos, s.qvel, s.slips + ds) - rates(s.qpos, s.qvel, s.slips - ds)) / (2 * steps.slip)
+        return a
+
+    def lateral_block(self, s: Running, steps: Steps = TIRE_STEPS) -> np.ndarray:
+        """The lateral block: roll, steer, [body lean], v_y', roll rate, yaw
+        rate, steer rate, [body lean rate], alpha' front, alpha' rear."""
+        return lateral_block(self.mb, self.state_matrix(s, steps), s.qpos, s.qvel, _alphas(self.nv))
+
+    def lateral_state(self, s: Running, qvel: np.ndarray, slips: np.ndarray) -> np.ndarray:
+        """The lateral block's coordinates of a state at the running
+        positions `s.qpos` with velocities `qvel` and contact slips `slips`."""
+        nv = self.nv
+        x = np.concatenate([np.zeros(nv), qvel - s.qvel, slips - s.slips])
+        return (_heading_transform(self.mb, s.qpos, s.qvel, 2 * nv + 4) @ x)[_lateral(self.mb, _alphas(nv))]

@@ -234,6 +234,23 @@ def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGain
     )
 
 
+def _stepper(bike: Bike, mb: Multibody, maneuver: Maneuver, *, gains: dict | None, t_air: float, t_track: float,
+             initial_temperature: float, ribs: int | None, thermal_dt: Quantity, record_interval: float,
+             road_grip: float) -> _core.BikeStepper:
+    """The core's bike on `mb` (its rider on `maneuver`, `gains` over the
+    bike's) with both coupled tires (Magic Formula with relaxation, their
+    thermal models from `initial_temperature`); temperatures in K."""
+    configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, initial_temperature, MECHANICS_DT)
+               for end in ("front", "rear")]
+    if not (isinstance(road_grip, (int, float)) and math.isfinite(road_grip) and 0 < road_grip <= 2):
+        raise ParameterError(f"ride: road_grip = {road_grip!r}: a factor above 0 and at most 2")
+    cfg = _config(bike, mb, maneuver, _gains(bike, gains), t_air, t_track, record_interval, float(road_grip))
+    try:
+        return _core.BikeStepper(cfg.to_json(), configs[0][1], configs[0][2], configs[1][1], configs[1][2], 0.0)
+    except ValueError as e:
+        raise ParameterError(f"{bike.where}: {e}") from None
+
+
 def _place(mb: Multibody, maneuver: Maneuver):
     """The bike upright on the road at the path's start, along it at its
     start speed, each wheel sunk by its static deflection and rolling."""
@@ -288,15 +305,8 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     total = (maneuver.length / max(float(np.mean(maneuver.speed)), 0.1) * 1.5 if duration is None
              else si(duration, "s", "duration", positive=True))
     mb = Multibody(bike, timestep=h, energy=True)
-    configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, t0_tire, MECHANICS_DT)
-               for end in ("front", "rear")]
-    if not (isinstance(road_grip, (int, float)) and math.isfinite(road_grip) and 0 < road_grip <= 2):
-        raise ParameterError(f"ride: road_grip = {road_grip!r}: a factor above 0 and at most 2")
-    cfg = _config(bike, mb, maneuver, _gains(bike, gains), ta, tt, rec, float(road_grip))
-    try:
-        stepper = _core.BikeStepper(cfg.to_json(), configs[0][1], configs[0][2], configs[1][1], configs[1][2], 0.0)
-    except ValueError as e:
-        raise ParameterError(f"{bike.where}: {e}") from None
+    stepper = _stepper(bike, mb, maneuver, gains=gains, t_air=ta, t_track=tt, initial_temperature=t0_tire, ribs=ribs,
+                       thermal_dt=thermal_dt, record_interval=rec, road_grip=road_grip)
     _place(mb, maneuver)
     m, d = mb.model, mb.data
     mujoco.mj_forward(m, d)
