@@ -25,9 +25,9 @@ FREE = {"roll": 0.0, "roll_rate": 0.0, "steer_rate": 0.0, "body_lean": 0.0, "spe
 #: Magic Formula is linear to 1e-3).
 STEER_RATE, ROLL_RATE = 0.3, 0.05
 #: The ride's step: its forces are held over the step (explicit coupling,
-#: first order), which damps the lightly damped wobble less than the
-#: continuous model does; the steer response's error falls from 10 % at
-#: 1 ms through 6, 4 and 3 % at 0.5, 0.25 and 0.125 ms (default speed gain; docs/validation.md).
+#: first order), which the lightly damped wobble feels: the steer
+#: response's rms error halves with the step, 9.2, 4.9, 2.6 and 1.4 % at 1,
+#: 0.5, 0.25 and 0.125 ms (roll 0.43, 0.23, 0.13, 0.08 %; docs/validation.md).
 DT = 1.25e-4
 DURATION = 1.5
 
