@@ -244,7 +244,8 @@ class OnTires:
         self.mb = Multibody(bike, timestep=timestep)
         t0 = si(initial_temperature, "K", "initial_temperature", positive=True)
         ta, tt = si("25 degC", "K", "t_air"), si("35 degC", "K", "t_track")
-        self.stepper = rides._stepper(bike, self.mb, maneuvers.straight(length="1000 m", speed=speed), gains=gains,
+        self.maneuver = maneuvers.straight(length="1000 m", speed=speed)
+        self.stepper = rides._stepper(bike, self.mb, self.maneuver, gains=gains,
                                       t_air=ta, t_track=tt, initial_temperature=t0, ribs=None, thermal_dt="0.1 s",
                                       record_interval=0.01, road_grip=road_grip)
         self.nv = self.mb.model.nv
@@ -273,22 +274,13 @@ class OnTires:
         height, pitch, fork and swingarm strokes, both spins, both kappa'
         and the drive torque, so that the forward, vertical, pitch,
         suspension and spin accelerations and both kappa' rates vanish."""
+        from .rides import _place
+
         mb, bike, v = self.mb, self.bike, self.speed
         dof, nv = mb.dof, self.nv
-        from .rides import _vertical_stiffness
-
-        sv = bike.side_view
-        x_com, _ = bike.centre_of_mass
-        front_share = (x_com - sv.rear_axle[0]) / bike.wheelbase
-        sink = {end: share * bike.mass * 9.81 / _vertical_stiffness(bike.tires[end])
-                for end, share in (("front", front_share), ("rear", 1 - front_share))}
-        qpos = mb.model.qpos0.copy()
-        qpos[2] = -float(np.mean(list(sink.values())))
-        qvel = np.zeros(nv)
-        qvel[dof["x"]] = v
-        for end in ("front", "rear"):
-            qvel[dof[f"{end}_spin"]] = v / (bike.radii[end] - sink[end])
-        state = Running(qpos, qvel, np.zeros(4), 0.0)
+        # From where a ride starts: each wheel sunk by its static deflection and rolling.
+        _place(mb, self.maneuver)
+        state = Running(mb.data.qpos.copy(), mb.data.qvel.copy(), np.zeros(4), 0.0)
         positions = [dof[k] for k in ("z", "pitch", "fork", "swingarm")]
         spins = [dof["front_spin"], dof["rear_spin"]]
         rows = [dof["x"], *positions, *spins]
