@@ -267,7 +267,7 @@ def _stepper(bike: Bike, mb: Multibody, maneuver: Maneuver, *, gains: dict | Non
     configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, initial_temperature, MECHANICS_DT)
                for end in ("front", "rear")]
     if not (isinstance(road_grip, (int, float)) and math.isfinite(road_grip) and 0 < road_grip <= 2):
-        raise ParameterError(f"ride: road_grip = {road_grip!r}: a factor above 0 and at most 2")
+        raise ParameterError(f"road_grip = {road_grip!r}: a factor above 0 and at most 2")
     cfg = _config(bike, mb, maneuver, _gains(bike, gains), t_air, t_track, record_interval, float(road_grip))
     try:
         return _core.BikeStepper(cfg.to_json(), configs[0][1], configs[0][2], configs[1][1], configs[1][2], 0.0)
