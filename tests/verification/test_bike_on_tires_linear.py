@@ -118,3 +118,29 @@ def test_the_shipped_setups_modes():
         wobble[bike] = fast[0]
         assert np.min(np.abs(lam[lam.imag == 0])) < 0.5
     assert wobble["pre_moto3_fork_24.8"].real < wobble["pre_moto3"].real < 0
+
+
+def test_the_arms_damping_holds_the_wobble_the_free_bars_have_at_40_m_s():
+    """At 40 m/s the Pre-Moto3's wobble grows with the bars free (measured
+    +5.40 1/s); the rider's arms on the bars, the virtual rider's
+    `steer_rate` gain, damp it: -0.42 1/s at the old default 4 N m s/rad,
+    -3.36 at the default 6. The ride at 4 N m s/rad in a 0.33 g turn at 40 m/s
+    holds a wobble limit cycle (its 1 ms explicit coupling and the turn use
+    up that thin margin: docs/physics.md section 18) at the linear wobble's
+    frequency, within 3 % (measured 8.87 Hz against 8.91 Hz)."""
+    from tirelab.vehicle import maneuvers as mv
+    from tirelab.vehicle.rides import ride
+
+    def wobble(c):
+        lam = eigenvalues("pre_moto3", "40 m/s", steering_damping=c)
+        return max(lam[lam.imag > 0], key=lambda z: z.imag)
+
+    free, old, default = wobble(0.0), wobble(4.0), wobble(6.0)
+    assert free.real > 3.0 and -1.0 < old.real < 0.0 and default.real < -2.5
+    r = ride("pre_moto3", mv.steady_turn(radius=f"{40 ** 2 / 3.0} m", speed="40 m/s", duration="10 s"),
+             gains={"steer_rate": 4.0})
+    late = r.vehicle.index > 5
+    steer = r.vehicle["steer_rate"][late].to_numpy()
+    spectrum = np.abs(np.fft.rfft(steer - steer.mean()))
+    hz = np.fft.rfftfreq(steer.size, 0.01)[np.argmax(spectrum)]
+    assert hz == pytest.approx(old.imag / (2 * np.pi), rel=0.03)

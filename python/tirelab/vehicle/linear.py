@@ -156,12 +156,15 @@ def _sorted(lam: np.ndarray) -> np.ndarray:
 
 
 def eigenvalues(bike: Bike | str, speed, *, contact: core.RigidRolling = BENCHMARK_CONTACT,
-                initial_temperature: Quantity = "25 degC", road_grip: float = 1.0) -> np.ndarray:
+                initial_temperature: Quantity = "25 degC", road_grip: float = 1.0,
+                steering_damping: Quantity = 0.0) -> np.ndarray:
     """Eigenvalues (1/s, complex, sorted by real part then imaginary part)
     of the lateral motion linearized about straight running at `speed`;
     a benchmark bike's wheels roll on `contact`, a full bike on its tires
     (their thermal state frozen at `initial_temperature`, on a road of
-    `road_grip`; the rider's bars free, no lean command).
+    `road_grip`; the rider's bars free, no lean command, unless
+    `steering_damping`, N m s/rad: the rider's arms on the bars, as the
+    virtual rider's `steer_rate` gain has them, or a steering damper).
 
     >>> eigenvalues("meijaard_benchmark", "5 m/s")  # weave pair, capsize, castering
     >>> eigenvalues("pre_moto3", "20 m/s")  # weave, wobble, capsize, the upper body's sway, tire relaxation
@@ -173,7 +176,10 @@ def eigenvalues(bike: Bike | str, speed, *, contact: core.RigidRolling = BENCHMA
     if bike.spec.model == "full":
         if not v > 0:
             raise ParameterError(f"speed = {speed}: a bike on tires is linearized rolling, above 0")
-        tires = OnTires(bike, v, initial_temperature=initial_temperature, road_grip=road_grip)
+        c = si(steering_damping, "N*m*s/rad", "steering_damping")
+        if not (c >= 0 and np.isfinite(c)):
+            raise ParameterError(f"steering_damping = {steering_damping}: must be finite and not negative")
+        tires = OnTires(bike, v, initial_temperature=initial_temperature, road_grip=road_grip, steering_damping=c)
         return _sorted(np.linalg.eigvals(tires.lateral_block(tires.straight_running())))
     mb = Multibody(bike, contact=contact)
     qpos, qvel = straight_running(mb, v, contact.stiffness)
@@ -236,7 +242,7 @@ class OnTires:
     the rider's are for a ride stepped on the same objects (a test's)."""
 
     def __init__(self, bike: Bike, speed: float, *, initial_temperature: Quantity = "25 degC", road_grip: float = 1.0,
-                 gains: dict | None = None, timestep: float = 1e-3):
+                 gains: dict | None = None, timestep: float = 1e-3, steering_damping: float = 0.0):
         from . import maneuvers, rides
 
         self.bike = bike
@@ -249,14 +255,18 @@ class OnTires:
                                       t_air=ta, t_track=tt, initial_temperature=t0, ribs=None, thermal_dt="0.1 s",
                                       record_interval=0.01, road_grip=road_grip)
         self.nv = self.mb.model.nv
+        self.steering_damping = steering_damping
 
     def forces(self, qpos: np.ndarray, qvel: np.ndarray, slips: np.ndarray, torque: float):
         """Puts the state into MuJoCo's data and the bike's forces into its
-        `xfrc_applied` (`qfrc_applied` zero); the contact slips' rates and the
-        wheels' own slips (kappa, alpha front, then rear)."""
+        `xfrc_applied` (`qfrc_applied` the steering damping's torque alone);
+        the contact slips' rates and the wheels' own slips (kappa, alpha
+        front, then rear)."""
         mj, m, d = self.mb.mujoco, self.mb.model, self.mb.data
         d.qpos[:], d.qvel[:] = qpos, qvel
         d.qfrc_applied[:] = 0.0
+        steer = self.mb.dof["steer"]
+        d.qfrc_applied[steer] = -self.steering_damping * qvel[steer]
         mj.mj_fwdPosition(m, d)
         mj.mj_fwdVelocity(m, d)
         rates, wheel = self.stepper.forces_at_contact_slips(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.qvel,
