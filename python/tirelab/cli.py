@@ -357,7 +357,8 @@ def ride_command(
     duration: str = typer.Option("20 s", help="steady turn duration"),
     length: str = typer.Option("200 m", help="straight length"),
     final_speed: Optional[str] = typer.Option(None, help="straight: speed to reach"),
-    track: str = typer.Option("test_circuit", help="lap: shipped track name or centerline CSV (x[m], y[m])"),
+    track: str = typer.Option(
+        "test_circuit", help="lap: shipped track name or centerline CSV (x[m], y[m]; with width[m], ridden on the racing line)"),
     laps: int = typer.Option(1, help="lap: how many"),
     trace: Optional[Path] = typer.Option(None, help="replay: CSV of t, speed, lean (units in the header)"),
     road_grip: float = typer.Option(1.0, help="road grip factor on the tires' friction"),
