@@ -20,7 +20,7 @@ _EXPORTS = {
     "Tire": "tire", "Telemetry": "telemetry", "ThermalResult": "thermal", "simulate_thermal": "thermal",
     "TireResult": "coupled", "simulate_tire": "coupled", "MagicFormula": "magic_formula", "TirFile": "tir",
     "Brush": "brush", "RunSpec": "runs", "Numerics": "runs", "Mechanics": "runs", "run": "runs",
-    "ride": "vehicle.rides",
+    "ride": "vehicle.rides", "warm": "warmers", "TireState": "warmers",
 }
 _MODULES = ("maneuvers", "errors", "vehicle")
 

@@ -168,6 +168,8 @@ class ThermalConfig(CoreModel):
     inner_air: InnerAir
     initial_temperature: float
     initial_air_temperature: float
+    #: Temperatures, K, ordered (rib, sector, node); None: all at initial_temperature.
+    initial_field: list[float] | None
 
 
 # -- brush model (tirelab_core::brush) -----------------------------------------------------------------

@@ -88,7 +88,8 @@ class RunSpec:
     """A run: `tire` on `inputs` (telemetry with forces for the thermal model
     alone; kinematics when `mechanics` computes the forces), starting at
     `initial_temperature` (a quantity, "80 degC", or a number in K; default
-    the air temperature at the start, a cold tire), with the inner air
+    the air temperature at the start, a cold tire; or a `TireState`, e.g.
+    from `tirelab.warm`: the temperature field and inner air it holds), with the inner air
     "lumped" (its own energy balance) or "fixed" (held, a test-rig
     boundary)."""
 
@@ -96,11 +97,13 @@ class RunSpec:
     inputs: Telemetry | None = None
     mechanics: Mechanics | None = None
     numerics: Numerics = field(default_factory=Numerics)
-    initial_temperature: float | None = None
+    initial_temperature: "float | TireState | None" = None
     inner_air: Literal["lumped", "fixed"] = "lumped"
 
     def __post_init__(self):
-        if self.initial_temperature is not None:
+        from .warmers import TireState
+
+        if self.initial_temperature is not None and not isinstance(self.initial_temperature, TireState):
             object.__setattr__(self, "initial_temperature", si(self.initial_temperature, "K", "initial_temperature"))
         if self.inner_air not in ("lumped", "fixed"):
             raise ParameterError(f"inner_air = '{self.inner_air}': use 'lumped' or 'fixed'")
@@ -114,6 +117,11 @@ class RunSpec:
         return cls(tire=tire, inputs=inputs, **kw)
 
     def start_temperature(self) -> float:
+        """The uniform start temperature (a state's mean), K."""
+        from .warmers import TireState
+
+        if isinstance(self.initial_temperature, TireState):
+            return self.initial_temperature.mean
         if self.initial_temperature is not None:
             return float(self.initial_temperature)
         if self.inputs is None:
@@ -127,9 +135,13 @@ def core_configs(spec: RunSpec) -> tuple[str, str | None]:
     from .coupled import mechanics_config
 
     n, t0 = spec.numerics, spec.start_temperature()
+    from .warmers import TireState
+
     thermal = spec.tire.core_config(ribs=n.ribs, sectors=n.sectors, dt=n.thermal_dt, initial_temperature=t0,
                                     initial_air_temperature=t0, fixed_inner_air=spec.inner_air == "fixed",
                                     lateral_cell_width=n.lateral_cell_width)
+    if isinstance(spec.initial_temperature, TireState):
+        thermal = spec.initial_temperature.start(thermal)
     m = spec.mechanics
     mech = None if m is None else mechanics_config(spec.tire, m.model, m.coupled, m.transient, m.magic_formula,
                                                    n.mechanics_dt)
@@ -155,7 +167,7 @@ def run(spec: RunSpec, progress: bool = False):
     label = f"{spec.tire.name} {n.mode if spec.mechanics is None else spec.mechanics.model}"
     run_stepper(stepper, spec.inputs, n.thermal_dt, n.output_interval, progress, label)
     grid = {"y": stepper.rib_centres(), "temperatures": stepper.temperatures(), "depth": stepper.node_depths(),
-            "node_layers": stepper.node_layers(), "t_end": stepper.time}
+            "node_layers": stepper.node_layers(), "t_end": stepper.time, "inner_air": stepper.inner_air_temperature}
     settings = {"mode": n.mode, "ribs": len(grid["y"]), "cells": stepper.cell_count(), "sectors": n.sectors,
                 "dt[s]": n.thermal_dt}
     if spec.mechanics is None:

@@ -463,6 +463,7 @@ class Tire(ParameterSet):
             ),
             initial_temperature=initial_temperature,
             initial_air_temperature=initial_air_temperature,
+            initial_field=None,
         )
 
     def describe(self) -> dict:

@@ -158,6 +158,7 @@ mod tests {
                           "ambient_pressure": 101325.0, "fixed_temperature": false},
             "initial_temperature": 293.15,
             "initial_air_temperature": 293.15,
+            "initial_field": null,
         })
     }
 

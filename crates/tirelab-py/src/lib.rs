@@ -277,6 +277,11 @@ impl CoupledStepper {
         temperatures_array(py, self.model.thermal())
     }
 
+    #[getter]
+    fn inner_air_temperature(&self) -> f64 {
+        self.model.thermal().inner_air_temperature()
+    }
+
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         energy_dict(py, self.model.thermal())
     }

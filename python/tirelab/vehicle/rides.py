@@ -258,13 +258,29 @@ def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGain
     )
 
 
+def _start_temperatures(given, t_air: float):
+    """Each tire's start: a temperature in K or a TireState, front and rear."""
+    from ..warmers import TireState
+
+    if given is None:
+        return {"front": t_air, "rear": t_air}
+    if not isinstance(given, dict):
+        given = {"front": given, "rear": given}
+    if set(given) != {"front", "rear"}:
+        raise ParameterError(f"ride: initial_temperature keys {sorted(given)}: give 'front' and 'rear'")
+    return {end: v if isinstance(v, TireState) else si(v, "K", f"initial_temperature {end}", positive=True)
+            for end, v in given.items()}
+
+
 def _stepper(bike: Bike, mb: Multibody, maneuver: Maneuver, *, gains: dict | None, t_air: float, t_track: float,
-             initial_temperature: float, ribs: int | None, thermal_dt: Quantity, record_interval: float,
+             initial_temperature, ribs: int | None, thermal_dt: Quantity, record_interval: float,
              road_grip: float) -> _core.BikeStepper:
     """The core's bike on `mb` (its rider on `maneuver`, `gains` over the
     bike's) with both coupled tires (Magic Formula with relaxation, their
     thermal models from `initial_temperature`); temperatures in K."""
-    configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, initial_temperature, MECHANICS_DT)
+    starts = initial_temperature if isinstance(initial_temperature, dict) else dict.fromkeys(("front", "rear"),
+                                                                                            initial_temperature)
+    configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, starts[end], MECHANICS_DT)
                for end in ("front", "rear")]
     if not (isinstance(road_grip, (int, float)) and math.isfinite(road_grip) and 0 < road_grip <= 2):
         raise ParameterError(f"road_grip = {road_grip!r}: a factor above 0 and at most 2")
@@ -308,10 +324,12 @@ def _vertical_stiffness(tire) -> float:
 
 def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_interval: Quantity = "10 ms",
          duration: Quantity | None = None, t_air: Quantity = "25 degC", t_track: Quantity = "35 degC",
-         initial_temperature: Quantity | None = None, ribs: int | None = None, thermal_dt: Quantity = "0.1 s",
+         initial_temperature=None, ribs: int | None = None, thermal_dt: Quantity = "0.1 s",
          gains: dict | None = None, road_grip: float = 1.0, progress=None) -> RideResult:
     """Rides `bike` through `maneuver`: until the path ends, `duration`
     passes, or the rider crashes (a result: `crashed`, not an error).
+    `initial_temperature`: both tires' (a quantity; default the air's), or
+    {"front": ..., "rear": ...} of quantities or `TireState`s (`tirelab.warm`).
     `road_grip` multiplies the tires' friction (1: the road their data are
     for; a wet or dusty road less). `progress(t, total)` is called about
     every simulated second."""
@@ -325,7 +343,7 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     h = si(dt, "s", "dt", positive=True)
     rec = si(record_interval, "s", "record_interval", positive=True)
     ta, tt = si(t_air, "K", "t_air", positive=True), si(t_track, "K", "t_track", positive=True)
-    t0_tire = ta if initial_temperature is None else si(initial_temperature, "K", "initial_temperature", positive=True)
+    t0_tire = _start_temperatures(initial_temperature, ta)
     total = (maneuver.length / max(float(np.mean(maneuver.speed)), 0.1) * 1.5 if duration is None
              else si(duration, "s", "duration", positive=True))
     mb = Multibody(bike, timestep=h, energy=True)

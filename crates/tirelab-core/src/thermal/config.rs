@@ -126,6 +126,13 @@ pub struct ThermalConfig {
     pub inner_air: InnerAir,
     pub initial_temperature: f64,
     pub initial_air_temperature: f64,
+    /// A start other than uniform (`null`: every cell at
+    /// `initial_temperature`): temperatures, K, ordered (rib, sector, node)
+    /// as `ThermalModel::temperatures` gives them; each lateral cell of a
+    /// rib starts at the rib's value.
+    #[serde(deserialize_with = "present")]
+    #[schemars(with = "Switch<Vec<f64>>")]
+    pub initial_field: Option<Vec<f64>>,
 }
 
 fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
@@ -215,6 +222,17 @@ impl ThermalConfig {
         positive("inner_air.ambient_pressure", a.ambient_pressure)?;
         positive("initial_temperature", self.initial_temperature)?;
         positive("initial_air_temperature", self.initial_air_temperature)?;
+        if let Some(field) = &self.initial_field {
+            let nodes: usize = self.layers.iter().map(|l| l.nodes).sum();
+            let expected = self.rib_widths.len() * self.sectors * nodes;
+            if field.len() != expected {
+                return Err(ConfigError::new("initial_field", &format!(
+                    "has {} temperatures; the grid has {expected} (ribs x sectors x nodes)", field.len())));
+            }
+            if let Some(i) = field.iter().position(|t| !(t.is_finite() && *t > 0.0)) {
+                return Err(ConfigError::new("initial_field", &format!("entry {i} ({}) is not a temperature in K", field[i])));
+            }
+        }
         Ok(())
     }
 }

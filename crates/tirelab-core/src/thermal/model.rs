@@ -169,10 +169,12 @@ impl ThermalModel {
             }
         }
         let n = ny * ns * nz;
-        let mut h = vec![0.0; n];
-        for (i, hv) in h.iter_mut().enumerate() {
-            *hv = materials[node_layer[i / (ny * ns)]].enthalpy(cfg.initial_temperature);
-        }
+        // Cell i = (k ny + j) ns + s (node k, lateral cell j, sector s).
+        let temp: Vec<f64> = match &cfg.initial_field {
+            Some(f) => (0..n).map(|i| f[(cell_rib[(i / ns) % ny] * ns + i % ns) * nz + i / (ny * ns)]).collect(),
+            None => vec![cfg.initial_temperature; n],
+        };
+        let h: Vec<f64> = temp.iter().enumerate().map(|(i, &t)| materials[node_layer[i / (ny * ns)]].enthalpy(t)).collect();
         let a = &cfg.inner_air;
         let air_mass = a.set_pressure_abs * a.volume / (R_AIR * a.set_temperature);
         let mut model = Self {
@@ -182,7 +184,7 @@ impl ThermalModel {
             dy,
             cell_rib,
             air_temperature: cfg.initial_air_temperature,
-            temp: vec![cfg.initial_temperature; n],
+            temp,
             cfg,
             ny,
             nz,
@@ -597,6 +599,7 @@ mod tests {
             inner_air: InnerAir { volume: 0.02, set_pressure_abs: 2.9e5, set_temperature: 293.15, ambient_pressure: 101325.0, fixed_temperature: false },
             initial_temperature: 293.15,
             initial_air_temperature: 293.15,
+            initial_field: None,
         }
     }
 
@@ -613,6 +616,43 @@ mod tests {
             let e = m.energy();
             let scale: f64 = HeatFlow::ALL.iter().map(|f| e.flows[*f].abs()).sum();
             assert!(e.stored > 0.0 && m.energy_residual().abs() < 1e-10 * scale, "{:?} residual {}", e, m.energy_residual());
+        }
+    }
+
+    /// A model started from another's temperatures and inner air carries on
+    /// as that one does (the restart of a session after warmers or a wait):
+    /// averaged, with one lateral cell per rib, the field is the whole state,
+    /// and after 200 more steps both agree to round-off. (A rotating tire
+    /// also has the patch's place on the circumference, which a new model
+    /// starts at 0.) A field of the wrong size, or not temperatures, is
+    /// refused naming `initial_field`.
+    #[test]
+    fn a_model_started_from_another_s_field_carries_on_as_it_does() {
+        for (ribs, sectors, dt) in [(16, 1, 0.1), (8, 1, 0.01)] {
+            let mut first = ThermalModel::new(config(ribs, sectors, dt), 0.0).unwrap();
+            for _ in 0..300 {
+                first.step(&LEANING).unwrap();
+            }
+            let cfg = ThermalConfig {
+                initial_field: Some(first.temperatures()),
+                initial_air_temperature: first.inner_air_temperature(),
+                ..config(ribs, sectors, dt)
+            };
+            let mut second = ThermalModel::new(cfg, first.time()).unwrap();
+            assert_eq!(second.temperatures(), first.temperatures());
+            for _ in 0..200 {
+                first.step(&LEANING).unwrap();
+                second.step(&LEANING).unwrap();
+            }
+            let (a, b) = (first.temperatures(), second.temperatures());
+            let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-9, "{ribs} {sectors}: {worst}");
+            assert!((first.inner_air_pressure() - second.inner_air_pressure()).abs() < 1e-6);
+            assert!(second.energy_residual().abs() < 1e-6, "{}", second.energy_residual());
+        }
+        for bad in [vec![300.0; 5], vec![f64::NAN; 16 * 12]] {
+            let cfg = ThermalConfig { initial_field: Some(bad), ..config(16, 1, 0.1) };
+            assert_eq!(ThermalModel::new(cfg, 0.0).err().unwrap().key, "initial_field");
         }
     }
 

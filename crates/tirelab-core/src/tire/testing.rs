@@ -42,6 +42,7 @@ pub fn thermal_with_air(dt: f64, t_air: f64) -> ThermalModel {
                       "ambient_pressure": 101325.0, "fixed_temperature": false},
         "initial_temperature": 293.15,
         "initial_air_temperature": t_air,
+        "initial_field": null,
     });
     ThermalModel::new(ThermalConfig::from_json(&cfg.to_string()).unwrap(), 0.0).unwrap()
 }
