@@ -108,7 +108,9 @@ def write_variant(tmp_path: Path, changes: dict, base="pre_moto3") -> Path:
     ({"geometry": {"steering_axis_point": ["-150 mm", "850 mm"]}}, "geometry.steering_axis_point", "the wheels overlap"),
     ({"geometry": {"fork_offset": "150 mm"}}, "geometry.fork_offset", "below geometry.minimum_trail"),
     ({"geometry": {"pivot_height": "900 mm"}}, "geometry.pivot_height", "within the swingarm's length"),
-    ({"rider": {"com": ["2000 mm", "850 mm"]}}, "bodies", "outside the wheelbase"),
+    ({"rider": {"mass": "400 kg", "com": ["-700 mm", "850 mm"], "upper_body": None}}, "bodies",
+     "outside the wheelbase"),
+    ({"rider": {"com": ["2000 mm", "850 mm"]}}, "rider.com", "lies outside the bike"),
     ({"rider": {"com": ["80 mm", "-50 mm"]}}, "rider.com", "above the road"),
     ({"bodies": {"steering": {"inertia": {"xx": "0.1 kg*m^2", "yy": "0.1 kg*m^2", "zz": "0.5 kg*m^2"}}}},
      "bodies.steering.inertia", "no rigid body"),
@@ -119,6 +121,7 @@ def write_variant(tmp_path: Path, changes: dict, base="pre_moto3") -> Path:
     ({"drive": {"gearbox_sprocket_centre": ["-600 mm", "400 mm"]}}, "drive.gearbox_sprocket_centre", "ahead of the rear axle"),
     ({"rider": {"lean_axis_height": "650 mm"}}, "rider.lean_axis_height", "Extra inputs"),
     ({"rider": {"upper_body": {"mass": "70 kg"}}}, "rider.upper_body.mass", "less than the whole rider's"),
+    ({"bodies": {"rear_frame": {"com": ["200 mm", "8000 mm"]}}}, "bodies.rear_frame.com", "lies outside the bike"),
     ({"rider": {"upper_body": {"com": ["600 mm", "930 mm"]}}}, "rider.upper_body.inertia", "would not be a rigid body"),
     ({"rider": {"upper_body": {"stiffness": "-5 N*m/rad"}}}, "rider.upper_body.stiffness", "greater than 0"),
 ])

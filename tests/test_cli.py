@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -105,7 +107,14 @@ def test_interrupt_says_so_and_leaves_nothing(tmp_path, slalom_5s):
     p = subprocess.Popen([sys.executable, "-m", "tirelab.cli", "thermal", str(long), "--tire", "rear_180_55_ZR17",
                           "--sectors", "60", "--out", str(tmp_path / "res")], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+    # Interrupt once it is running, not while it imports (a loaded machine
+    # takes seconds to import): 3 s of its own CPU time, at most 60 s of waiting.
+    clock = os.sysconf("SC_CLK_TCK")
+    for _ in range(600):
+        fields = Path(f"/proc/{p.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        if (int(fields[11]) + int(fields[12])) / clock > 3.0 or p.poll() is not None:
+            break
+        time.sleep(0.1)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 130, err

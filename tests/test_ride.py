@@ -41,9 +41,22 @@ def test_the_tires_heat_and_the_summary_says_so(slaloms):
     assert s["crashed"] is None and s["mean_speed[m/s]"] > 5
 
 
-def test_the_names_the_issue_gives():
-    assert tirelab.ride is ride
-    assert tirelab.vehicle.maneuvers.slalom is mv.slalom
+def test_the_names_the_issue_gives(slaloms):
+    """The names scripts use, the vehicle's channels in SI (t a column too;
+    angles in rad in memory, in deg in the files, with their units)."""
+    assert tirelab.ride is ride and tirelab.vehicle.maneuvers.slalom is mv.slalom
+    r = slaloms["tight"]
+    v = r.vehicle
+    for name, unit in (("t", "s"), ("roll", "rad"), ("steer", "rad"), ("speed", "m/s"), ("body_lean", "rad"),
+                       ("body_lean_torque", "N*m"), ("steer_torque", "N*m"), ("yaw_rate", "rad/s")):
+        assert name in v.columns and v.attrs["units"][name] == unit, name
+    assert np.array_equal(v["t"].to_numpy(), v.index.to_numpy())
+    assert 0.2 < v["roll"].abs().max() < 1.2  # radians: a slalom's lean
+    assert abs(v["speed"].mean() - r.maneuver.speed.mean()) < 0.1 * r.maneuver.speed.mean()
+    written = r.files()["vehicle"]
+    assert {"t[s]", "roll[deg]", "body_lean[deg]", "body_lean_torque[N*m]"} <= set(written.columns)
+    assert "t[s]" == written.columns[0] and list(written.columns).count("t[s]") == 1
+    np.testing.assert_allclose(written["roll[deg]"], np.degrees(v["roll"]))
 
 
 def test_a_turn_beyond_grip_is_a_crash_not_an_error():
@@ -165,8 +178,8 @@ def test_a_slippery_road_is_a_crash_where_a_dry_one_is_not():
 
 @pytest.mark.parametrize("bike", ["pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526"])
 def test_the_default_gains_ride_every_shipped_bike_from_5_to_40_m_s(bike):
-    """Steady turns at a third of g at 5 and 40 m/s and a lane change at 5
-    m/s: no crash, and over the last 5 s of each turn the roll within 2 deg
+    """Steady turns at a third of g at 5 and 40 m/s and lane changes (3.5 m,
+    at most 0.61 g on the line) at 5 and 40 m/s: no crash, and over the last 5 s of each turn the roll within 2 deg
     rms of the rider's target (measured 1.2-1.3 deg at 5 m/s, where the
     pure pursuit hunts slowly, and 1.2-1.3 deg at 40 m/s). With the arms'
     steering damping at 4 N m s/rad instead of 6 the Pre-Moto3 wobbles at
@@ -177,8 +190,9 @@ def test_the_default_gains_ride_every_shipped_bike_from_5_to_40_m_s(bike):
         late = r.vehicle.index > 5
         error = np.degrees((r.vehicle["roll"] - r.vehicle["target_roll"])[late])
         assert np.sqrt(np.mean(error ** 2)) < 2.0, v
-    lane = ride(bike, mv.lane_change(speed="5 m/s"))
-    assert lane.crashed is None and lane.vehicle["lateral_error"].abs().max() < 0.5
+    for v, bound in ((5, 0.5), (40, 2.5)):  # the 1 s preview cuts a fast change: measured 0.15-0.26 and 1.8 m
+        lane = ride(bike, mv.lane_change(speed=f"{v} m/s"))
+        assert lane.crashed is None and lane.vehicle["lateral_error"].abs().max() < bound, v
 
 
 def test_a_ride_tire_is_a_tire_result_and_its_inputs_replay(slaloms):

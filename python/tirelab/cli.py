@@ -297,26 +297,28 @@ class Line(str, Enum):
     wide = "wide"
 
 
-def _ride_maneuver(kind: RideManeuver, line: Line, speed: str, cones: int, spacing: str, radius: str,
+def _ride_maneuver(kind: RideManeuver, line: Line, speed: Optional[str], cones: int, spacing: str, radius: str,
                    duration: str, length: str, final_speed: Optional[str], track: str, laps: int, trace: Optional[Path]):
     from .vehicle import maneuvers as mv
 
+    # --speed when given; else each maneuver's own default (a lap's top speed is 40 m/s, a slalom's 14).
+    fast = {} if speed is None else {"speed": _checked(speed, "m/s", "--speed", True)}
     if kind is RideManeuver.lap:
-        return mv.lap(track, laps=laps, top_speed=_checked(speed, "m/s", "--speed", True))
+        return mv.lap(track, laps=laps, **({"top_speed": fast["speed"]} if fast else {}))
     if kind is RideManeuver.replay:
         if trace is None:
             raise TirelabError("option --trace: a replay needs a trace CSV (t, speed, lean with units)")
         return mv.replay(trace)
     if kind is RideManeuver.slalom:
-        return mv.slalom(line=line.value, speed=_checked(speed, "m/s", "--speed", True), cones=cones,
-                         cone_spacing=_checked(spacing, "m", "--spacing", True))
+        return mv.slalom(line=line.value, cones=cones, cone_spacing=_checked(spacing, "m", "--spacing", True), **fast)
     if kind is RideManeuver.steady_turn:
-        return mv.steady_turn(radius=_checked(radius, "m", "--radius", True), speed=_checked(speed, "m/s", "--speed", True),
-                              duration=_checked(duration, "s", "--duration", True))
+        return mv.steady_turn(radius=_checked(radius, "m", "--radius", True),
+                              duration=_checked(duration, "s", "--duration", True), **fast)
     if kind is RideManeuver.straight:
-        return mv.straight(length=_checked(length, "m", "--length", True), speed=_checked(speed, "m/s", "--speed", True),
-                           final_speed=None if final_speed is None else _checked(final_speed, "m/s", "--final-speed", True))
-    return mv.lane_change(speed=_checked(speed, "m/s", "--speed", True))
+        return mv.straight(length=_checked(length, "m", "--length", True),
+                           final_speed=None if final_speed is None else _checked(final_speed, "m/s", "--final-speed", True),
+                           **fast)
+    return mv.lane_change(**fast)
 
 
 def _ride_with_progress(bike, maneuver, **kw):
@@ -350,7 +352,7 @@ def ride_command(
     bike: str = typer.Argument(..., help="shipped bike name or bike YAML file"),
     maneuver: RideManeuver = typer.Option(RideManeuver.slalom, help="what the rider rides"),
     line: Line = typer.Option(Line.tight, help="slalom line: tight (path A) or wide (path B)"),
-    speed: str = typer.Option("14 m/s", help="target (top) speed"),
+    speed: Optional[str] = typer.Option(None, help="target speed (a lap's top speed); default: the maneuver's own"),
     cones: int = typer.Option(10, help="slalom cones"),
     spacing: str = typer.Option("18 m", help="slalom cone spacing"),
     radius: str = typer.Option("40 m", help="steady turn radius"),

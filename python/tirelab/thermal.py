@@ -15,7 +15,7 @@ from .errors import ParameterError, SimulationError
 from .metrics import window_summary
 from .telemetry import Telemetry
 from .tire import LAYERS, Tire
-from .units import Quantity
+from .units import Quantity, si
 
 OUTPUT_CHANNELS = tuple(f"T_{layer}" for layer in LAYERS) + ("T_inner_air", "p_inner_air")
 #: The SI unit of every column of a result's frames (`.channels`, `.forces`,
@@ -84,6 +84,26 @@ class ThermalResult:
                     "depth": ("node", g["depth"]), "layer": ("node", [LAYERS[i] for i in g["node_layers"]])},
             attrs={"units": "K", "t": g["t_end"]},
         )
+
+    def probe(self, depth: Quantity = "7 mm") -> pd.Series:
+        """What a needle probe pushed `depth` into the tread reads at the end
+        of the run (the pit check after a session), K, for each rib (indexed
+        by its lateral position, m): the final state's profile, averaged over
+        the sectors, linear between the node centres (and from the two
+        nearest ones above the first centre)."""
+        d = si(depth, "m", "depth")
+        f = self.final.mean("sector")
+        depths = f.depth.to_numpy()
+        if not (0 <= d <= depths[-1]):
+            raise ParameterError(f"probe: depth = {depth}: between the tread surface and the deepest node "
+                                 f"({depths[-1] * 1e3:.2f} mm)")
+        i = int(np.clip(np.searchsorted(depths, d) - 1, 0, len(depths) - 2))
+        w = (d - depths[i]) / (depths[i + 1] - depths[i])
+        t = f.to_numpy()
+        out = pd.Series((1 - w) * t[:, i] + w * t[:, i + 1], index=pd.Index(f.y.to_numpy(), name="y"),
+                        name=f"probe at {d * 1e3:g} mm")
+        out.attrs["units"] = "K"
+        return out
 
     @cached_property
     def _energy(self) -> pd.DataFrame:

@@ -99,6 +99,12 @@ def test_two_layers_steady_with_convection_both_sides(record):
     exact = np.where(depth < l1, t_surface - q * depth / k1, t_interface - q * (depth - l1) / k2)
     record("two layers, convection both sides, steady", np.max(np.abs(temp - exact)), 1e-4)
     assert_energy_closes(res)
+    # A needle probe at 3 and 8 mm, each between node centres of one layer
+    # (0.5 mm cells): the linear profile read exactly.
+    for d, layer_exact in ((0.003, t_surface - q * 0.003 / k1), (0.008, t_interface - q * (0.008 - l1) / k2)):
+        assert abs(res.probe(f"{d * 1e3} mm").iloc[0] - layer_exact) < 1e-4
+    with pytest.raises(tirelab.errors.ParameterError, match="probe: depth"):
+        res.probe("20 mm")
 
 
 def test_uniform_generation_steady_profile(record):

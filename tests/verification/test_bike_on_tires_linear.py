@@ -144,3 +144,14 @@ def test_the_arms_damping_holds_the_wobble_the_free_bars_have_at_40_m_s():
     spectrum = np.abs(np.fft.rfft(steer - steer.mean()))
     hz = np.fft.rfftfreq(steer.size, 0.01)[np.argmax(spectrum)]
     assert hz == pytest.approx(old.imag / (2 * np.pi), rel=0.03)
+
+
+def test_no_straight_running_is_a_one_line_error():
+    """At 100 m/s the Pre-Moto3 has no steady straight running (Newton's
+    Jacobian turns singular: a wheel leaves the road or the drive cannot
+    hold the speed): a ParameterError, not numpy's LinAlgError."""
+    from tirelab.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="found no straight running at 100 m/s") as e:
+        eigenvalues("pre_moto3", "100 m/s")
+    assert "\n" not in str(e.value)

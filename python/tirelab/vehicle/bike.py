@@ -32,6 +32,11 @@ from ..tire import Tire
 
 
 
+#: The highest centre of mass of any part a bike file may place, m (a rider's
+#: head on a touring bike is about 1.6 m up).
+MAX_COM_HEIGHT = 2.0
+
+
 class Inertia(Spec):
     """About the body's centre of mass, in the bike's axes (x forward, y
     left, z up): the tensor's entries, `xz` the off-diagonal one (for a body
@@ -463,6 +468,11 @@ class Bike(ParameterSet):
             if body.com[2] <= 0:
                 self._fail(f"{key}.com", f"the centre of mass is {body.com[2] * 1e3:.1f} mm above the road: "
                            "it must be above it")
+            lo, hi = sv.rear_axle[0] - self.radii["rear"], sv.front_axle[0] + self.radii["front"]
+            if not (lo <= body.com[0] <= hi and body.com[2] <= MAX_COM_HEIGHT):
+                self._fail(f"{key}.com", f"the centre of mass, [{body.com[0] * 1e3:.0f}, {body.com[2] * 1e3:.0f}] mm, "
+                           f"lies outside the bike (between the wheels' outer edges, {lo * 1e3:.0f} to "
+                           f"{hi * 1e3:.0f} mm, and at most {MAX_COM_HEIGHT * 1e3:.0f} mm up)")
         x, z = self.centre_of_mass
         if not sv.rear_axle[0] < x < sv.front_axle[0]:
             self._fail("bodies", f"the bike's centre of mass ({x * 1e3:.1f} mm from the pivot) lies outside the "

@@ -310,6 +310,8 @@ class OnTires:
             qacc, rates = self.derivatives(s.qpos, s.qvel, s.slips, s.torque)
             return np.concatenate([qacc[rows], rates[[0, 2]]])
 
+        lost = ParameterError(f"eigenvalues: {bike.name} found no straight running at {v:g} m/s (at this speed a "
+                              "wheel leaves the road or the drive cannot hold it)")
         for _ in range(50):
             r = residual(state)
             jac = np.empty((9, 9))
@@ -317,12 +319,17 @@ class OnTires:
                 u = np.zeros(9)
                 u[k] = scale[k]
                 jac[:, k] = (residual(moved(state, u)) - r) / scale[k]
-            u = np.linalg.solve(jac, -r)
+            try:
+                u = np.linalg.solve(jac, -r)
+            except np.linalg.LinAlgError:
+                raise lost from None
+            if not np.all(np.isfinite(u)):
+                raise lost
             state = moved(state, u)
             if np.max(np.abs(u / scale)) < 1e-5:
                 break
         else:
-            raise ParameterError(f"eigenvalues: {bike.name} found no straight running at {v:g} m/s")
+            raise lost
         if state.torque < 0:
             raise ParameterError(f"eigenvalues: {bike.name} at {v:g} m/s needs a braking torque to run steadily")
         return state

@@ -174,22 +174,39 @@ def straight(*, length: Quantity = "200 m", speed: Quantity = "15 m/s", final_sp
     return Maneuver("straight", s, np.zeros(n + 1), v, description=f"{v0:g} to {v1:g} m/s")
 
 
-def lane_change(*, speed: Quantity = "15 m/s", offset: Quantity = "3.5 m") -> Maneuver:
+def lane_change(*, speed: Quantity = "15 m/s", offset: Quantity = "3.5 m",
+                lateral_acceleration: Quantity = "6 m/s^2", change_length: Quantity | None = None) -> Maneuver:
     """An ISO 3888-2-like double lane change at constant speed: 15 m
-    entry, 13.5 m over to a lane `offset` to the left, 11 m in it, 12.5 m
-    back, 30 m exit; each change a half cosine (continuous heading)."""
+    entry, a change over to a lane `offset` to the left, 11 m in it, a
+    change back, 30 m exit; each change a half cosine (continuous heading),
+    whose sharpest curvature is `offset/2 (pi/L)^2`. The changes are ISO's
+    13.5 and 12.5 m where the speed takes them within `lateral_acceleration`
+    (ISO's geometry is for cars: at 15 m/s its 3.5 m change needs 2.1 g on
+    the line), else as long as that limit asks (`L = pi sqrt(offset v^2 / (2
+    a))`); `change_length` sets both."""
     v = si(speed, "m/s", "speed", positive=True)
     w = si(offset, "m", "offset", positive=True)
-    x = np.arange(0.0, 15 + 13.5 + 11 + 12.5 + 30, DS)
+    a = si(lateral_acceleration, "m/s^2", "lateral_acceleration", positive=True)
+    if change_length is not None:
+        over = back = si(change_length, "m", "change_length", positive=True)
+    else:
+        least = math.pi * math.sqrt(w * v * v / (2 * a))
+        over, back = max(13.5, least), max(12.5, least)
+    peak = w / 2 * (math.pi / min(over, back)) ** 2 * v * v
+    if peak > 1.5 * G:
+        raise ParameterError(f"lane_change: {w:g} m over {min(over, back):g} m at {v:g} m/s needs {peak / G:.2f} g "
+                             "of lateral acceleration on the line, above 1.5 g")
+    x = np.arange(0.0, 15 + over + 11 + back + 30, DS)
     y = np.zeros_like(x)
-    for start, length, sign in ((15.0, 13.5, 1.0), (15 + 13.5 + 11, 12.5, -1.0)):
+    for start, length, sign in ((15.0, over, 1.0), (15 + over + 11, back, -1.0)):
         u = np.clip((x - start) / length, 0, 1)
         y += sign * w * 0.5 * (1 - np.cos(np.pi * u))
     # Resampled at equal arc length.
     s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
     grid = np.arange(0.0, s[-1], DS)
     return Maneuver("lane change", np.interp(grid, s, x), np.interp(grid, s, y), np.full(len(grid), v),
-                    description=f"{w:g} m offset at {v:g} m/s")
+                    description=f"{w:g} m offset over {over:.1f} and {back:.1f} m at {v:g} m/s "
+                                f"({peak / G:.2f} g on the line)")
 
 
 def _read_columns(path, required: dict[str, str], optional: dict[str, str], what: str) -> dict[str, np.ndarray]:

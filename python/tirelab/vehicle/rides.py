@@ -150,7 +150,7 @@ class RideResult:
         angles in deg, temperatures in degC, pressures in bar)."""
         def labelled(df: pd.DataFrame) -> pd.DataFrame:
             out = {"t[s]": df.index.to_numpy()}
-            for c in df.columns:
+            for c in df.columns.drop("t", errors="ignore"):
                 unit, scale, offset = _FILE_UNITS.get(c, _unit_of(c))
                 out[f"{c}[{unit}]"] = df[c].to_numpy() * scale + offset
             return pd.DataFrame(out)
@@ -178,6 +178,7 @@ class RideResult:
 _DEG = ("deg", 180 / math.pi, 0.0)
 _FILE_UNITS = {
     "heading": _DEG, "roll": _DEG, "target_roll": _DEG, "steer": _DEG, "swingarm_angle": _DEG, "camber": _DEG,
+    "body_lean": _DEG, "target_body_lean": _DEG,
     "slip_angle": _DEG, "alpha_contact": _DEG, "roll_rate": ("deg/s", 180 / math.pi, 0.0),
     "yaw_rate": ("deg/s", 180 / math.pi, 0.0), "steer_rate": ("deg/s", 180 / math.pi, 0.0),
     "p_gauge": ("bar", 1e-5, 0.0), "patch_area": ("cm^2", 1e4, 0.0), "real_contact_area": ("cm^2", 1e4, 0.0),
@@ -198,6 +199,7 @@ def _unit_of(column: str) -> tuple[str, float, float]:
     si = {"Fz": "N", "Fx": "N", "Fy": "N", "Mz": "N*m", "Mx": "N*m", "My": "N*m", "omega": "rad/s", "Re": "m",
           "vx": "m/s", "speed": "m/s", "target_speed": "m/s", "friction_power": "W", "hysteresis_power": "W",
           "steer_torque": "N*m", "drive_torque": "N*m", "brake_torque_front": "N*m", "brake_torque_rear": "N*m",
+          "body_lean_torque": "N*m", "t": "s",
           "ax": "m/s^2", "ay": "m/s^2"}
     if column in si:
         return (si[column], 1.0, 0.0)
@@ -377,7 +379,8 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
             progress(k * h, total)
     wall = clock.perf_counter() - start
     vehicle_raw, front_raw, rear_raw = stepper.records()
-    vehicle = pd.DataFrame(vehicle_raw.reshape(-1, len(VEHICLE_CHANNELS)), columns=list(VEHICLE_CHANNELS)).set_index("t")
+    vehicle = pd.DataFrame(vehicle_raw.reshape(-1, len(VEHICLE_CHANNELS)), columns=list(VEHICLE_CHANNELS))
+    vehicle = vehicle.set_index("t", drop=False)  # t as index and as a column, as the issue names it
     _accelerations(vehicle)
     # Strokes from full extension: the fork's along its axis, the rear wheel's (small swingarm angles).
     sus, sv = bike.spec.suspension, bike.side_view
