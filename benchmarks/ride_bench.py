@@ -38,12 +38,12 @@ def per_call(f, n=N) -> float:
 def main() -> dict:
     bike = Bike.load("pre_moto3")
     man = mv.slalom(line="wide", cones=36)
+    rides.ride(bike, man, duration="60 s", ribs=16)  # a first ride warms the caches up
+    t0 = time.perf_counter()
     r = rides.ride(bike, man, duration="60 s", ribs=16)
+    total = time.perf_counter() - t0  # the whole call and its loop (r.wall_time) from the same ride
     assert r.crashed is None
     simulated = float(r.vehicle.index[-1])
-    t0 = time.perf_counter()
-    rides.ride(bike, man, duration="60 s", ribs=16)
-    total = time.perf_counter() - t0
 
     mb = Multibody(bike, timestep=1e-3, energy=True)
     rides._place(mb, man)
