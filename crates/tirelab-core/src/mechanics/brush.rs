@@ -853,4 +853,246 @@ mod tests {
             }
         }
     }
+
+    /// The friction law of the source, mu(v) = mu_c + (mu_s - mu_c) / (1 +
+    /// |v / v_str|^2.5), by hand: mu_s at rest, halfway at v_str, 1/(1 +
+    /// 2^2.5) of the way at 2 v_str, mu_c far beyond, even in v.
+    #[test]
+    fn the_friction_law_falls_from_static_to_coulomb_over_the_stribeck_speed() {
+        let law = FrictionLaw { mu_static: 1.4, mu_coulomb: 1.0, v_stribeck: 2.0 };
+        for sign in [1.0, -1.0] {
+            for (v, mu) in [(0.0, 1.4), (2.0, 1.2), (4.0, 1.0 + 0.4 / (1.0 + 32f64.sqrt())), (1.0, 1.0 + 0.4 / (1.0 + 0.25 * 0.5f64.sqrt())), (2e4, 1.0 + 0.4 / (1.0 + 1e10))] {
+                assert!((law.mu(sign * v) - mu).abs() < 1e-15, "v {}: {} vs {mu}", sign * v, law.mu(sign * v));
+            }
+        }
+    }
+
+    /// The inputs by name: `from_array` fills the fields in the order of `NAMES`.
+    #[test]
+    fn brush_inputs_from_an_array_follow_their_names() {
+        let u = BrushInput::from_array(std::array::from_fn(|i| i as f64 + 1.0));
+        let fields = [u.fz, u.vx, u.kappa, u.alpha, u.gamma, u.a, u.b, u.radius, u.grip, u.slip_stiffness, u.cornering_stiffness, u.camber_stiffness];
+        let names = ["fz", "vx", "kappa", "alpha", "gamma", "a", "b", "radius", "grip", "slip_stiffness", "cornering_stiffness", "camber_stiffness"];
+        for (i, (v, name)) in fields.iter().zip(names).enumerate() {
+            assert_eq!((*v, BrushInput::NAMES[i]), (i as f64 + 1.0, name));
+        }
+    }
+
+    /// A locked wheel (kappa = -1: the tread stands still in the patch while
+    /// the wheel moves at vx, at a slip angle) slides at the slip speed
+    /// (vx, vx tan(alpha)) everywhere: once steady, every bristle holds its
+    /// deflection and its tip slides at that speed, so each direction's
+    /// friction coefficient is its law at its component, mu_x = mu(vx),
+    /// mu_y = mu(vx tan(alpha)), and the force, opposite the slip speed on
+    /// the friction ellipse, is F = -Fz V / sqrt((Vx/mu_x)^2 + (Vy/mu_y)^2);
+    /// the friction power is -F.V plus the split's stick-slip jump, 1/2 k
+    /// |V|^2 h per bristle (elastic bristles, 1e-9).
+    #[test]
+    fn a_locked_wheel_slides_at_the_friction_of_its_slip_speed() {
+        let mut m = brush(1, None);
+        let ve = ViscoElastic { k1: 2.0e7, k2: 0.0, eta: 0.0 };
+        (m.p.longitudinal, m.p.lateral) = (ve.clone(), ve);
+        m.step(&BrushInput { kappa: 0.0, alpha: 0.0, ..COMBINED }, 0.01);
+        let (vx, tan_alpha, dt) = (2.0, 0.5f64, 0.01);
+        let u = BrushInput { vx, kappa: -1.0, alpha: tan_alpha.atan(), ..COMBINED };
+        let mut o = BrushOutput::default();
+        for _ in 0..60 {
+            o = m.step(&u, dt);
+        }
+        let (vsx, vsy) = (vx, vx * tan_alpha);
+        let law = m.p.friction_x;
+        let (mux, muy) = (law.mu(vsx), law.mu(vsy));
+        let scale = u.fz / ((vsx / mux).powi(2) + (vsy / muy).powi(2)).sqrt();
+        let (fx, fy) = (-scale * vsx, -scale * vsy);
+        assert!((o.fx - fx).abs() < 1e-9 * fx.abs() && (o.fy - fy).abs() < 1e-9 * fy.abs(), "{o:?} vs {fx} {fy}");
+        let n = m.rows[0].len() as f64;
+        let k = 2.0e7 * (2.0 * u.a / 80.0) * (2.0 * u.b);
+        let power = -(fx * vsx + fy * vsy) + n * 0.5 * k * (vsx * vsx + vsy * vsy) * dt;
+        assert!((o.friction_power - power).abs() < 1e-9 * power, "{} vs {power}", o.friction_power);
+        assert!(o.sliding_share == 1.0 && o.hysteresis_power.abs() < 1e-9 * power, "{o:?}");
+    }
+
+    /// A standing tire (vx = 0) has no slip: its bristles keep their
+    /// deflections d, so each Maxwell arm relaxes at a held deflection and
+    /// the force is F(t) = sum k1 d + (sum k2 (d - p)) e^(-t/tau) (tau =
+    /// eta/k2), the tread losing the arms' energy E(0) (1 - e^(-2t/tau)) (no
+    /// bristle slides: grip 100). A new brush set down standing has no force.
+    #[test]
+    fn a_standing_tire_holds_its_bristles_and_its_arms_relax() {
+        let mut m = brush(1, None);
+        let ve = ViscoElastic { k1: 2.0e7, k2: 1.0e7, eta: 2.0e4 };
+        (m.p.longitudinal, m.p.lateral) = (ve.clone(), ve);
+        let u = BrushInput { grip: 100.0, ..COMBINED };
+        for _ in 0..10 {
+            m.step(&u, 0.002);
+        }
+        let cell = (2.0 * u.a / 80.0) * (2.0 * u.b);
+        let (k1, k2, tau) = (2.0e7 * cell, 1.0e7 * cell, 2.0e4 / 1.0e7);
+        let sum = |f: &dyn Fn(&Bristle) -> f64| m.rows[0].iter().map(f).sum::<f64>();
+        let (fx_eq, fy_eq) = (sum(&|b| k1 * b.dx), sum(&|b| k1 * b.dy));
+        let (fx_arm, fy_arm) = (sum(&|b| k2 * (b.dx - b.px)), sum(&|b| k2 * (b.dy - b.py)));
+        let (mz_eq, mz_arm) = (sum(&|b| b.x * k1 * b.dy), sum(&|b| b.x * k2 * (b.dy - b.py)));
+        let arm_energy = sum(&|b| 0.5 * k2 * ((b.dx - b.px).powi(2) + (b.dy - b.py).powi(2)));
+        let before: Vec<(f64, f64, f64)> = m.rows[0].iter().map(|b| (b.x, b.dx, b.dy)).collect();
+        assert!(fx_arm.abs() > 0.1 * fx_eq.abs() && fy_arm.abs() > 0.1 * fy_eq.abs(), "{fx_arm} {fx_eq}");
+        let standing = BrushInput { vx: 0.0, ..u };
+        let (dt, mut lost) = (1e-3, 0.0);
+        for k in 1..=6 {
+            let o = m.step(&standing, dt);
+            lost += o.hysteresis_power * dt;
+            let w = (-(k as f64) * dt / tau).exp();
+            for (got, want) in [(o.fx, fx_eq + fx_arm * w), (o.fy, fy_eq + fy_arm * w), (o.mz, mz_eq + mz_arm * w)] {
+                assert!((got - want).abs() < 1e-9 * want.abs(), "step {k}: {got} vs {want}");
+            }
+            let e = arm_energy * (1.0 - w * w);
+            assert!((lost - e).abs() < 1e-9 * e && o.friction_power == 0.0 && o.sliding_share == 0.0, "step {k}: {lost} vs {e}");
+        }
+        let after: Vec<(f64, f64, f64)> = m.rows[0].iter().map(|b| (b.x, b.dx, b.dy)).collect();
+        assert_eq!(before, after);
+        let o = brush(1, None).step(&standing, 0.01);
+        assert_eq!([o.fx, o.fy, o.mz, o.friction_power, o.hysteresis_power], [0.0; 5], "{o:?}");
+    }
+
+    /// On a smooth road the loads follow the pressure shape 1 - |x/a|^n and
+    /// add up to Fz: each bristle carries p(x) times its cell, p(x) = Fz (n +
+    /// 1) / (4 a b n) (1 - |x/a|^n) (the shape's integral over the patch is
+    /// 4 a b n / (n + 1)); triangular, parabolic and flatter (to the bristle
+    /// sums' 1e-3 of the peak).
+    #[test]
+    fn loads_on_a_smooth_road_follow_the_pressure_shape() {
+        for n in [1.0, 2.0, 3.5] {
+            let mut m = brush(1, None);
+            m.p.pressure_exponent = n;
+            for _ in 0..5 {
+                m.step(&COMBINED, 0.002);
+            }
+            let (a, b, fz) = (COMBINED.a, COMBINED.b, COMBINED.fz);
+            let cell = (2.0 * a / 80.0) * (2.0 * b);
+            let peak = fz * (n + 1.0) / (4.0 * a * b * n) * cell;
+            assert!((m.loads.iter().sum::<f64>() - fz).abs() < 1e-12 * fz);
+            for (bristle, q) in m.rows[0].iter().zip(&m.loads) {
+                let want = peak * (1.0 - (bristle.x / a).abs().powf(n));
+                assert!((q - want).abs() < 1e-3 * peak, "n {n}, x {}: {q} vs {want}", bristle.x);
+            }
+        }
+    }
+
+    /// On a texture the tread meets a rigid road: every loaded bristle is
+    /// pressed by the same approach h, its load kz (D s(x) + z(s0 + x) - h)
+    /// (s the pressure shape, D = Fz / (kz sum s) the smooth road's peak
+    /// deflection, z the road under it, s0 the distance travelled), and an
+    /// unloaded one does not reach the road; the loads add up to Fz; kz is
+    /// the storage stiffness at the excitation frequency 2 pi V / wavelength
+    /// times the cell (so the same road is met differently at 10 and 30 m/s).
+    #[test]
+    fn loads_on_a_texture_are_those_of_a_rigid_road_at_the_storage_stiffness() {
+        let t = Texture { spacing: 0.003, heights: vec![vec![4e-4, -1.2e-3, 8e-4, 2e-3, -4e-4, 0.0, -1.6e-3]], wavelength: 0.01 };
+        for vx in [10.0, 30.0] {
+            let mut m = brush(1, Some(t.clone()));
+            let u = BrushInput { vx, ..COMBINED };
+            let (mut off, mut on) = (0, 0);
+            for _ in 0..12 {
+                m.step(&u, 0.001);
+                let vert = m.p.vertical.clone().unwrap();
+                let cell = (2.0 * u.a / 80.0) * (2.0 * u.b);
+                let kz = vert.storage(2.0 * std::f64::consts::PI * vx / t.wavelength) * cell;
+                let shape = |x: f64| 1.0 - (x / u.a).powi(2);
+                let depth = u.fz / (kz * m.rows[0].iter().map(|b| shape(b.x)).sum::<f64>());
+                let reach: Vec<f64> = m.rows[0].iter().map(|b| depth * shape(b.x) + t.height(0, m.travelled + b.x)).collect();
+                let (i, q0) = m.loads.iter().enumerate().max_by(|x, y| x.1.total_cmp(y.1)).unwrap();
+                let h = reach[i] - q0 / kz;
+                for (&q, &z) in m.loads.iter().zip(&reach) {
+                    if q > 0.0 {
+                        assert!((q / kz - (z - h)).abs() < 1e-9 * depth, "vx {vx}: {} vs {}", q / kz, z - h);
+                        on += 1;
+                    } else {
+                        assert!(z <= h + 1e-9 * depth, "vx {vx}: {z} reaches {h}");
+                        off += 1;
+                    }
+                }
+                assert!((m.loads.iter().sum::<f64>() - u.fz).abs() < 1e-9 * u.fz);
+            }
+            assert!(off > 0 && on > 10 * off, "{off} off, {on} on");
+        }
+    }
+
+    /// A step longer than two passages is one transient passage and then the
+    /// steady state: rolled without longitudinal slip (the bristles then stay
+    /// on one lattice, one spacing per substep, so the steady patch gives the
+    /// same output every substep), its output is that of the same 50 ms taken
+    /// in 1 ms steps, whose mean is one passage of transient (5 ms) and 45 ms
+    /// of steady state (1e-10), at two slip angles. (A Coulomb law: the
+    /// Stribeck law's sliding speed, a difference over h, carries the
+    /// round-off of the two ways of taking h into the forces. Elastic
+    /// bristles where they slide: the bristles in the patch while it fills
+    /// carry more load each, and a sliding one keeps a trace of that in its
+    /// dashpot for a few substeps after the passage, 1e-5 of the powers.)
+    #[test]
+    fn a_long_step_is_a_transient_passage_then_the_steady_state() {
+        for (alpha, k2) in [(0.005, 1.0e7), (0.05, 0.0)] {
+            let u = BrushInput { kappa: 0.0, alpha, ..COMBINED };
+            let coulomb = || {
+                let mut m = brush(1, None);
+                (m.p.friction_x.mu_static, m.p.friction_y.mu_static) = (1.0, 1.0);
+                m.p.lateral.k2 = k2;
+                m
+            };
+            let long = coulomb().step(&u, 0.05);
+            let mut m = coulomb();
+            let mut mean = [0.0; 7];
+            for _ in 0..50 {
+                let o = m.step(&u, 0.001).as_array();
+                mean.iter_mut().zip(o).for_each(|(s, v)| *s += v / 50.0);
+            }
+            for (name, (a, b)) in BrushOutput::NAMES.iter().zip(long.as_array().into_iter().zip(mean)) {
+                assert!((a - b).abs() < 1e-10 * b.abs().max(1e-3), "alpha {alpha}, {name}: {a} vs {b}");
+            }
+            assert!(long.fy.abs() > 10.0 && long.sliding_share > 0.0 && long.sliding_share < 1.0, "{long:?}");
+        }
+    }
+
+    /// A cornering target alone scales the lateral bristles only: the slip
+    /// stiffness stays the bristles' own, 4 a^2 b k1 (elastic, the
+    /// deflection kappa (a - x) / (1 + kappa)), the cornering stiffness is
+    /// the target, and with no camber target there is no camber thrust
+    /// (grip 100: nothing slides; 1e-3, the ripple of the discrete bristles).
+    #[test]
+    fn a_cornering_target_alone_leaves_the_slip_stiffness_and_camber_alone() {
+        let target = 3.0e4;
+        let u = BrushInput { fz: 2000.0, vx: 20.0, a: 0.05, b: 0.04, radius: 0.3, grip: 100.0, cornering_stiffness: target, ..Default::default() };
+        let steady = |u: BrushInput| {
+            let mut m = elastic(80, 1.2);
+            m.p.camber_spin_factor = 0.5;
+            m.step(&u, 0.01);
+            m.step(&u, 0.1)
+        };
+        let kappa = 1e-4;
+        let cx = steady(BrushInput { kappa, ..u }).fx / kappa;
+        let own = 4.0 * u.a * u.a * u.b * 2.0e7 / (1.0 + kappa);
+        assert!((cx / own - 1.0).abs() < 1e-3, "{cx} vs {own}");
+        let alpha = 1e-4f64;
+        let cy = -steady(BrushInput { alpha, ..u }).fy / alpha.tan();
+        assert!((cy / target - 1.0).abs() < 1e-3, "{cy} vs {target}");
+        let o = steady(BrushInput { gamma: 0.1, ..u });
+        assert_eq!((o.fy, o.mz), (0.0, 0.0));
+        // (the factor of the parameters acts without targets)
+        assert!(steady(BrushInput { gamma: 0.1, cornering_stiffness: 0.0, ..u }).fy.abs() > 1.0);
+    }
+
+    /// Without a rolling radius there is no camber spin: a cambered brush of
+    /// radius 0 gives the upright brush's output.
+    #[test]
+    fn without_a_rolling_radius_camber_has_no_spin() {
+        let run = |gamma: f64, radius: f64| {
+            let mut m = brush(1, None);
+            m.p.camber_spin_factor = 0.8;
+            let mut o = BrushOutput::default();
+            for _ in 0..5 {
+                o = m.step(&BrushInput { gamma, radius, ..COMBINED }, 0.002);
+            }
+            o.as_array()
+        };
+        assert_eq!(run(0.2, 0.0), run(0.0, 0.0));
+        assert_ne!(run(0.2, 0.3), run(0.0, 0.3));
+    }
 }
