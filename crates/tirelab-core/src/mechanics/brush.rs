@@ -1095,4 +1095,63 @@ mod tests {
         assert_eq!(run(0.2, 0.0), run(0.0, 0.0));
         assert_ne!(run(0.2, 0.3), run(0.0, 0.3));
     }
+
+    /// A Maxwell arm without a dashpot (it relaxes at once) or without a
+    /// spring adds no stiffness: while no bristle slides (grip 100) such a
+    /// brush gives the elastic brush's forces, exactly, without stiffness
+    /// targets and with them (the calibration then scales the spring k1 alone).
+    #[test]
+    fn an_arm_without_dashpot_or_spring_adds_no_stiffness() {
+        let upright = BrushInput { grip: 100.0, gamma: 0.1, ..COMBINED };
+        let targets = BrushInput { slip_stiffness: 4.0e4, cornering_stiffness: 3.0e4, camber_stiffness: 2.0e3, ..upright };
+        for u in [upright, targets] {
+            let run = |k2: f64, eta: f64| {
+                let mut m = brush(1, None);
+                m.p.camber_spin_factor = 0.5;
+                let ve = ViscoElastic { k1: 2.0e7, k2, eta };
+                (m.p.longitudinal, m.p.lateral) = (ve.clone(), ve);
+                let mut o = BrushOutput::default();
+                for _ in 0..5 {
+                    o = m.step(&u, 0.002);
+                }
+                [o.fx, o.fy, o.mz, o.sliding_share]
+            };
+            let elastic = run(0.0, 0.0);
+            assert!(elastic[0] > 10.0 && elastic[1].abs() > 10.0 && elastic[3] == 0.0, "{elastic:?}");
+            for (k2, eta) in [(1.0e7, 0.0), (0.0, 2.0e3)] {
+                assert_eq!(run(k2, eta), elastic, "k2 {k2}, eta {eta}, {u:?}");
+            }
+        }
+    }
+
+    /// The energy balance on a texture, where bristles leave the road inside
+    /// the patch and spring back (their elastic energy lost in the tread): over
+    /// 40 ms, the work of the slip, -(Fx V_sx + Fy V_sy), is the change of the
+    /// energy stored in the bristles plus the friction and tread losses (3 %,
+    /// the discretization's, as on the smooth road).
+    #[test]
+    fn the_work_of_the_slip_is_all_dissipated_on_a_texture() {
+        let t = Texture { spacing: 0.004, heights: vec![vec![0.0, 2e-3, 0.0, -2e-3, 0.0, 1e-3, -1e-3]], wavelength: 0.01 };
+        let mut m = brush(1, Some(t));
+        let u = COMBINED;
+        let cell = (2.0 * u.a / 80.0) * (2.0 * u.b);
+        let (k1, k2) = (2.0e7 * cell, 1.0e7 * cell);
+        let stored = |m: &BrushModel| -> f64 {
+            m.rows[0].iter().map(|b| 0.5 * (k1 * (b.dx * b.dx + b.dy * b.dy) + k2 * ((b.dx - b.px).powi(2) + (b.dy - b.py).powi(2)))).sum()
+        };
+        for _ in 0..10 {
+            m.step(&u, 0.001);
+        }
+        let e0 = stored(&m);
+        let (mut work, mut lost, mut lifted) = (0.0, 0.0, 0);
+        for _ in 0..40 {
+            let o = m.step(&u, 0.001);
+            work += (o.fx * u.kappa * u.vx - o.fy * u.alpha.tan() * u.vx) * 0.001;
+            lost += (o.friction_power + o.hysteresis_power) * 0.001;
+            lifted += (o.contact_area < 4.0 * u.a * u.b - 0.5 * cell) as usize;
+        }
+        let change = stored(&m) - e0;
+        assert!(lifted > 20, "the texture must lift bristles off the road for this test to mean anything");
+        assert!(work > 0.0 && (lost + change - work).abs() < 0.03 * work, "work {work} vs lost {lost} + stored {change}");
+    }
 }
