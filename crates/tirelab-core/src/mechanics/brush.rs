@@ -1154,4 +1154,28 @@ mod tests {
         assert!(lifted > 20, "the texture must lift bristles off the road for this test to mean anything");
         assert!(work > 0.0 && (lost + change - work).abs() < 0.03 * work, "work {work} vs lost {lost} + stored {change}");
     }
+
+    /// A sliding tread brought to rest keeps the forces its bristles carried:
+    /// a sliding bristle is left with the deflection whose spring and arm
+    /// carry the friction force, k1 d + k2 (d - p) = F, so a moment after the
+    /// wheel stops (1 ns: the arms have not relaxed) the patch's forces and
+    /// moment are those of the last substep rolled (kappa and alpha 0.3, a
+    /// quarter of the load on sliding bristles; 1e-6; a Coulomb law, which
+    /// the tips' sliding speed at rest does not change).
+    #[test]
+    fn a_sliding_tread_brought_to_rest_keeps_its_forces() {
+        let mut m = brush(1, None);
+        (m.p.friction_x.mu_static, m.p.friction_y.mu_static) = (1.0, 1.0);
+        let u = BrushInput { kappa: 0.3, alpha: 0.3, ..COMBINED };
+        for _ in 0..10 {
+            m.step(&u, 0.002);
+        }
+        // (one substep: the output is that substep's, not a mean)
+        let rolled = m.step(&u, 0.5 * 2.0 * u.a / 80.0 / (u.vx * (1.0 + u.kappa)));
+        assert!(rolled.sliding_share > 0.2, "{rolled:?}");
+        let rest = m.step(&BrushInput { vx: 0.0, ..u }, 1e-9);
+        for (a, b) in [(rest.fx, rolled.fx), (rest.fy, rolled.fy), (rest.mz, rolled.mz)] {
+            assert!((a - b).abs() < 1e-6 * b.abs(), "{a} vs {b}");
+        }
+    }
 }
