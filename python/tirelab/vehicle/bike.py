@@ -174,7 +174,8 @@ class Suspension(Spec):
 
 class RiderGains(Spec):
     """The virtual rider's gains (docs/physics.md, section 18); the defaults
-    ride the shipped bikes on every shipped maneuver at 5 to 40 m/s."""
+    ride every shipped bike in steady turns and lane changes at 5 and 40 m/s
+    (tests/test_ride.py), and the Pre-Moto3 on every shipped maneuver."""
 
     preview: Annotated[float, si_field("s"), Field(gt=0)] = 1.0
     min_preview_distance: Length = 4.0
