@@ -10,17 +10,21 @@ from enum import Enum
 from pathlib import Path
 from typing import Optional
 
-import typer
-import yaml
-from rich.console import Console
-from rich.table import Table
+try:
+    import typer
+    import yaml
+    from rich.console import Console
+    from rich.table import Table
 
-from . import maneuvers
-from .errors import ParameterError, TirelabError
-from .telemetry import Telemetry
-from .thermal import simulate_thermal
-from .tire import Tire
-from .units import si
+    from . import maneuvers
+    from .errors import ParameterError, TirelabError
+    from .telemetry import Telemetry
+    from .thermal import simulate_thermal
+    from .tire import Tire
+    from .units import si
+except KeyboardInterrupt:  # Ctrl-C while the libraries load: the one line a run's interrupt gives
+    sys.stderr.write("tirelab: interrupted\n")
+    sys.exit(130)
 
 app = typer.Typer(help="tirelab: open multi-physical racing tire model.", no_args_is_help=True,
                   pretty_exceptions_enable=False, add_completion=False)
