@@ -280,8 +280,7 @@ def _stepper(bike: Bike, mb: Multibody, maneuver: Maneuver, *, gains: dict | Non
     """The core's bike on `mb` (its rider on `maneuver`, `gains` over the
     bike's) with both coupled tires (Magic Formula with relaxation, their
     thermal models from `initial_temperature`); temperatures in K."""
-    starts = initial_temperature if isinstance(initial_temperature, dict) else dict.fromkeys(("front", "rear"),
-                                                                                            initial_temperature)
+    starts = _start_temperatures(initial_temperature, t_air)
     configs = [_component_configs(bike.tires[end], "mf", True, True, ribs, thermal_dt, starts[end], MECHANICS_DT)
                for end in ("front", "rear")]
     if not (isinstance(road_grip, (int, float)) and math.isfinite(road_grip) and 0 < road_grip <= 2):
@@ -345,11 +344,10 @@ def ride(bike: Bike | str, maneuver: Maneuver, *, dt: Quantity = "1 ms", record_
     h = si(dt, "s", "dt", positive=True)
     rec = si(record_interval, "s", "record_interval", positive=True)
     ta, tt = si(t_air, "K", "t_air", positive=True), si(t_track, "K", "t_track", positive=True)
-    t0_tire = _start_temperatures(initial_temperature, ta)
     total = (maneuver.length / max(float(np.mean(maneuver.speed)), 0.1) * 1.5 if duration is None
              else si(duration, "s", "duration", positive=True))
     mb = Multibody(bike, timestep=h, energy=True)
-    stepper = _stepper(bike, mb, maneuver, gains=gains, t_air=ta, t_track=tt, initial_temperature=t0_tire, ribs=ribs,
+    stepper = _stepper(bike, mb, maneuver, gains=gains, t_air=ta, t_track=tt, initial_temperature=initial_temperature, ribs=ribs,
                        thermal_dt=thermal_dt, record_interval=rec, road_grip=road_grip)
     _place(mb, maneuver)
     m, d = mb.model, mb.data
