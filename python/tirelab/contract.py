@@ -426,6 +426,12 @@ class RiderGains(CoreModel):
     max_body_lean: float
 
 
+class SpeedFeedforward(CoreModel):
+    #: N m s^2/m and N m s^2/m^2.
+    torque_per_acceleration: float
+    torque_per_speed_squared: float
+
+
 class DriveConfig(CoreModel):
     #: In the rear frame body's frame, m.
     gearbox_sprocket_centre: Vec3
@@ -472,6 +478,7 @@ class BikeConfig(CoreModel):
     aero: AeroConfig
     path: Path
     gains: RiderGains
+    speed_feedforward: SpeedFeedforward
     t_air: float
     t_track: float
     road_grip: float

@@ -45,9 +45,9 @@ def test_the_racing_line_on_the_test_circuit():
     """The line keeps within half the 10 m width less the 2.5 m margin (plus
     2 cm of the spline) and uses it; its sharpest bend is gentler than the
     centerline's (measured 0.0213 against 0.0227 1/m); at the same limits
-    its lap is faster (measured 30.3 s against 34.0 s); and the rider rides
-    it without a crash and on the track (measured at most 4.60 m from the
-    centerline, 2.10 m off the line)."""
+    its lap is faster (measured 31.4 s against 34.4 s planned); and the rider
+    rides it without a crash and on the track (measured at most 3.82 m from
+    the centerline, 1.37 m off the line)."""
     racing, centre = mv.lap("test_circuit"), mv.lap("test_circuit", line="centre")
     assert "racing line" in racing.description  # the default, the file giving the width
     tree = cKDTree(np.c_[centre.x, centre.y])
@@ -91,3 +91,36 @@ def test_the_line_asked_for(tmp_path, kwargs, text, message):
     with pytest.raises(ParameterError, match=re.escape(message)) as e:
         mv.lap(path, **kwargs)
     assert "\n" not in str(e.value)
+
+
+def test_the_speed_profile_brakes_within_the_g_g_ellipse():
+    """Braking into a bend whose curvature grows linearly (a clothoid, 0 to
+    1/40 m over 100 m, then the arc): the fastest speed within the ellipse
+    (a_x / b)^2 + (a_y / a_lat)^2 <= 1 solves d(v^2)/ds = 2 b sqrt(1 - (v^2
+    kappa / a_lat)^2) backwards from the arc's speed sqrt(a_lat / kappa).
+    Against that ODE integrated by scipy (solve_ivp, rtol 1e-10), the speed
+    at the clothoid's start: the profile's backward pass is explicit Euler
+    on v^2 (the ellipse read at the sample already known), so first order;
+    observed order printed, and at ds 0.5 m within 0.3 % (measured
+    0.075 %). Every sample respects the ellipse."""
+    from scipy.integrate import solve_ivp
+
+    a_lat, b, k_max, length = 10.0, 8.0, 1.0 / 40.0, 100.0
+    kappa_of = lambda s: k_max * min(s, length) / length  # noqa: E731
+    ode = solve_ivp(lambda s, w: [-2 * b * math.sqrt(max(0.0, 1 - (w[0] * kappa_of(s) / a_lat) ** 2))],
+                    (length, 0.0), [a_lat / k_max], rtol=1e-10, atol=1e-10)
+    exact = math.sqrt(ode.y[0, -1])
+    errors = []
+    for ds in (1.0, 0.5, 0.25):
+        s = np.arange(0.0, length + 60.0 + ds / 2, ds)
+        kappa = np.array([kappa_of(x) for x in s])
+        v = mv.speed_profile(kappa, 80.0, a_lat, 5.0, b, ds=ds)
+        errors.append(abs(v[0] - exact) / exact)
+        ay = v * v * kappa
+        ax = np.diff(v * v) / (2 * ds)
+        share = (ax / np.where(ax < 0, b, 5.0)) ** 2 + (ay[1:] / a_lat) ** 2
+        assert share.max() <= 1 + 1e-9
+    orders = [math.log2(errors[i] / errors[i + 1]) for i in range(2)]
+    print(f"\nspeed profile into a clothoid: v0 {exact:.3f} m/s exact, errors {errors}, orders {orders}")
+    assert errors[1] < 3e-3
+    assert all(0.8 < p < 1.2 for p in orders)

@@ -66,16 +66,28 @@ def _from_curvature(kappa: np.ndarray, ds: float = DS, heading: float = 0.0, sta
 
 def speed_profile(kappa: np.ndarray, top_speed: float, lateral: float, acceleration: float, braking: float,
                   ds: float = DS, start: float | None = None) -> np.ndarray:
-    """The fastest speed along a path within a lateral acceleration
-    `lateral` (v^2 |kappa| <= lateral), the top speed, and the limits of
-    acceleration and braking between samples (m/s^2); from `start` if given."""
+    """The fastest speed along a path within the top speed and a g-g
+    diagram: the lateral acceleration at most `lateral` (v^2 |kappa|), and
+    the acceleration and braking between samples within an ellipse,
+    (a_x / a_max)^2 + (a_y / lateral)^2 <= 1, a_max `acceleration` or
+    `braking` (m/s^2): the quasi-steady lap of Lot and Biral (2014, "A
+    curvilinear abscissa approach for the lap time optimization of racing
+    vehicles") and Cossalter's g-g diagram of a motorcycle ("Motorcycle
+    Dynamics", 2006, section 3.9), so that a rider does not brake or drive
+    hard at full lean. From `start` if given."""
     v = np.minimum(top_speed, np.sqrt(lateral / np.maximum(np.abs(kappa), 1e-9)))
     if start is not None:
         v[0] = min(v[0], start)
+
+    def within(i: int, a_max: float) -> float:
+        """The longitudinal acceleration the ellipse leaves at sample i."""
+        share = min(1.0, v[i] ** 2 * abs(kappa[i]) / lateral)
+        return a_max * math.sqrt(1.0 - share * share)
+
     for i in range(1, len(v)):
-        v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2 * acceleration * ds))
+        v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2 * within(i - 1, acceleration) * ds))
     for i in range(len(v) - 2, -1, -1):
-        v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2 * braking * ds))
+        v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2 * within(i + 1, braking) * ds))
     return v
 
 

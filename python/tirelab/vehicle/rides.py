@@ -235,6 +235,18 @@ def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:
     return core.RiderGains(**values)
 
 
+def speed_feedforward(bike: Bike) -> core.SpeedFeedforward:
+    """What the rider knows of `bike` (`rider.rs`): the rear wheel torque
+    per m/s^2 of acceleration, its mass with both wheels' spin inertia over
+    their radii squared, times the rear radius; and the torque that holds
+    the aero drag, per (m/s)^2."""
+    wheels = bike.spec.wheels
+    radius = bike.radii["rear"]
+    inertial = bike.mass + sum(getattr(wheels, e).spin_inertia / bike.radii[e] ** 2 for e in ("front", "rear"))
+    return core.SpeedFeedforward(torque_per_acceleration=inertial * radius,
+                                 torque_per_speed_squared=0.5 * AIR_DENSITY * bike.spec.aero.drag_area * radius)
+
+
 def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGains, t_air: float, t_track: float,
             record_interval: float, road_grip: float = 1.0) -> core.BikeConfig:
     from .multibody import wheels_config
@@ -260,7 +272,8 @@ def _config(bike: Bike, mb: Multibody, maneuver: Maneuver, gains: core.RiderGain
         aero=core.AeroConfig(drag_area=a.drag_area, lift_area=a.lift_area, air_density=AIR_DENSITY,
                              centre_of_pressure=[a.centre_of_pressure[0], 0.0, a.centre_of_pressure[1]]),
         path=core.Path(ds=maneuver.ds, x=maneuver.x.tolist(), y=maneuver.y.tolist(), speed=maneuver.speed.tolist()),
-        gains=gains, t_air=t_air, t_track=t_track, road_grip=road_grip, gravity=GRAVITY, crash_roll=CRASH_ROLL,
+        gains=gains, speed_feedforward=speed_feedforward(bike),
+        t_air=t_air, t_track=t_track, road_grip=road_grip, gravity=GRAVITY, crash_roll=CRASH_ROLL,
         max_path_error=MAX_PATH_ERROR, record_interval=record_interval,
     )
 

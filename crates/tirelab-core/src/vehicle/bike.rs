@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::contact::{contact, Contact, Road, Vec3};
 use super::multibody::{BodyStates, Wrench};
-use super::rider::{Commands, Path, Rider, RiderGains, Sensed};
+use super::rider::{Commands, Path, Rider, RiderGains, Sensed, SpeedFeedforward};
 use super::wheels::{Wheel, WheelConfig};
 use crate::mechanics::mf::MfInput;
 use crate::tire::{TireComponent, TireOutput, WheelState};
@@ -86,6 +86,7 @@ pub struct BikeConfig {
     pub aero: AeroConfig,
     pub path: Path,
     pub gains: RiderGains,
+    pub speed_feedforward: SpeedFeedforward,
     /// Air and track temperatures, K, and the road's grip factor (1: the
     /// road the tires' data are for).
     pub t_air: f64,
@@ -323,7 +324,7 @@ impl BikeModel {
         }
         let brakes = &cfg.brakes;
         let total_brake = if brakes.front_share > 0.0 { brakes.max_wheel_torque / brakes.front_share } else { brakes.max_wheel_torque };
-        let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.gravity, (cfg.drive.max_wheel_torque, total_brake))?;
+        let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.speed_feedforward, cfg.gravity, (cfg.drive.max_wheel_torque, total_brake))?;
         let wheel = |c: &WheelConfig, key: &str, tire: TireComponent| -> Result<TiredWheel, ConfigError> {
             let state = WheelState { fz: 0.0, vx: 0.0, slip_ratio: 0.0, slip_angle: 0.0, camber: 0.0, t_air: cfg.t_air, t_track: cfg.t_track };
             Ok(TiredWheel { wheel: c.wheel(key)?, tire, state, forces: (0.0, 0.0), brake: 0.0, rolling_radius: 0.0, saturated_at: f64::NEG_INFINITY })
@@ -457,8 +458,14 @@ impl BikeModel {
         let share = self.cfg.brakes.front_share;
         let front_max = self.cfg.brakes.max_wheel_torque;
         let rear_max = if share > 0.0 { front_max * (1.0 - share) / share } else { front_max };
-        self.front.brake = (brake * share).min(front_max);
-        self.rear.brake = (brake * (1.0 - share)).min(rear_max);
+        // The rear's share, at most the rear's share of the load: as the
+        // load moves forward the rider eases the rear brake, so that neither
+        // wheel is asked for more of its grip than the other (the ideal
+        // distribution of the braking forces, in proportion to the loads).
+        let (front_load, rear_load) = (self.front.state.fz.max(0.0), self.rear.state.fz.max(0.0));
+        let rear_share = if front_load + rear_load > 0.0 { (1.0 - share).min(rear_load / (front_load + rear_load)) } else { 1.0 - share };
+        self.front.brake = (brake * (1.0 - rear_share)).min(front_max);
+        self.rear.brake = (brake * rear_share).min(rear_max);
         let mut contacts = [None, None];
         let mut brakes = [(0, 0.0); 2];
         for (i, w) in [&mut self.front, &mut self.rear].into_iter().enumerate() {
@@ -817,6 +824,7 @@ mod tests {
             "path": {"ds": 0.1, "x": (0..n).map(|i| 0.1 * i as f64).collect::<Vec<_>>(), "y": vec![0.0; n], "speed": vec![V; n]},
             "gains": {"preview": 1.0, "min_preview_distance": 4.0, "roll": 0.0, "roll_rate": 0.0, "steer_rate": 0.0, "speed": 0.0,
                       "speed_integral": 0.0, "speed_preview": 0.5, "max_lean": 1.0, "body_lean": 0.0, "max_body_lean": 0.5},
+            "speed_feedforward": {"torque_per_acceleration": 0.0, "torque_per_speed_squared": 0.0},
             "t_air": 298.15, "t_track": 308.15, "road_grip": 1.0, "gravity": 9.81, "crash_roll": 1.2, "max_path_error": 5.0,
             "record_interval": 0.01,
         });

@@ -11,10 +11,14 @@
 //! riders countersteer (a torque to the left, turning the front wheel left,
 //! runs it out from under the bike and leans it right):
 //! `tau = -k_roll (phi - phi_ref) - k_roll_rate p - k_steer_rate delta'`,
-//! the gains data (`RiderGains`). The speed loop is a PI on the speed error giving a wheel
-//! torque: positive drives the rear wheel (to the drive's limit), negative
-//! brakes both (the brakes' share and limit); its target is the path's speed
-//! `speed_preview` seconds ahead, so that the rider brakes before a corner.
+//! the gains data (`RiderGains`). The speed loop gives a wheel torque:
+//! positive drives the rear wheel (to the drive's limit), negative brakes
+//! both (the brakes' share and limit). Its target is the path's speed
+//! `speed_preview` seconds ahead, so that the rider brakes before a corner;
+//! the torque is what the bike needs for the path's mean acceleration from
+//! here to there (which ramps the brakes on over `speed_preview`, as a rider
+//! squeezes the lever) and its drag at the present speed (`SpeedFeedforward`: a rider knows how
+//! hard the bike brakes and pulls), plus a PI on the speed error.
 //! The rider's upper body leans into the turn, relative to the frame, by
 //! `body_lean` times the target roll (at most `max_body_lean`): hanging off,
 //! which moves the centre of mass inside so that the bike leans less.
@@ -61,6 +65,17 @@ pub struct RiderGains {
     pub max_body_lean: f64,
 }
 
+/// What the rider knows of the bike: the wheel torque that accelerates it
+/// by 1 m/s^2 (its mass and the wheels' spin inertia times the rolling
+/// radius, N m s^2/m) and the one that holds its drag at 1 m/s (half the
+/// air density times the drag area and the radius, N m s^2/m^2).
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedFeedforward {
+    pub torque_per_acceleration: f64,
+    pub torque_per_speed_squared: f64,
+}
+
 /// What the rider sees of the bike.
 #[derive(Debug, Clone, Copy)]
 pub struct Sensed {
@@ -97,6 +112,7 @@ pub struct Commands {
 pub struct Rider {
     path: Path,
     gains: RiderGains,
+    feedforward: SpeedFeedforward,
     gravity: f64,
     nearest: usize,
     speed_error_integral: f64,
@@ -133,6 +149,15 @@ impl Path {
         (lerp(&self.x), lerp(&self.y), lerp(&self.speed))
     }
 
+    /// The target's mean acceleration along the path from arc length `from`
+    /// to `to`, m/s^2: the change of v^2/2 over the distance (over the
+    /// samples either side of `from` when the two are closer than that).
+    fn acceleration(&self, from: f64, to: f64) -> f64 {
+        let (a, b) = if to - from >= 2.0 * self.ds { (from, to) } else { (from - self.ds, from + self.ds) };
+        let v2 = |s: f64| self.at(s).2.powi(2);
+        (v2(b) - v2(a)) / (2.0 * (b - a))
+    }
+
     /// The arc length at the end, m.
     pub fn length(&self) -> f64 {
         self.ds * (self.len() - 1) as f64
@@ -140,13 +165,17 @@ impl Path {
 }
 
 impl Rider {
-    pub fn new(path: Path, gains: RiderGains, gravity: f64, torque_limits: (f64, f64)) -> Result<Self, ConfigError> {
+    pub fn new(path: Path, gains: RiderGains, feedforward: SpeedFeedforward, gravity: f64, torque_limits: (f64, f64)) -> Result<Self, ConfigError> {
         path.validate()?;
+        let f = [feedforward.torque_per_acceleration, feedforward.torque_per_speed_squared];
+        if f.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(ConfigError::new("bike.speed_feedforward", "must be finite and not negative"));
+        }
         let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.speed_preview, gains.max_lean, gains.body_lean, gains.max_body_lean];
         if g.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(ConfigError::new("rider.gains", "must be finite and not negative"));
         }
-        Ok(Self { path, gains, gravity, nearest: 0, speed_error_integral: 0.0, torque_limits })
+        Ok(Self { path, gains, feedforward, gravity, nearest: 0, speed_error_integral: 0.0, torque_limits })
     }
 
     pub fn path(&self) -> &Path {
@@ -186,15 +215,78 @@ impl Rider {
         let target_roll = (-(s.speed * s.speed * curvature / self.gravity).atan()).clamp(-g.max_lean, g.max_lean);
         let target_body_lean = (g.body_lean * target_roll).clamp(-g.max_body_lean, g.max_body_lean);
         let steer_torque = -g.roll * (s.roll - target_roll) - g.roll_rate * s.roll_rate - g.steer_rate * s.steer_rate;
-        let target_speed = self.path.at(station + g.speed_preview * s.speed.abs()).2;
+        let ahead = station + g.speed_preview * s.speed.abs();
+        let target_speed = self.path.at(ahead).2;
         let error = target_speed - s.speed;
         let integral = self.speed_error_integral + error * dt;
-        let wheel_torque = g.speed * error + g.speed_integral * integral;
+        let ff = self.feedforward;
+        let needed = ff.torque_per_acceleration * self.path.acceleration(station, ahead) + ff.torque_per_speed_squared * s.speed * s.speed.abs();
+        let wheel_torque = needed + g.speed * error + g.speed_integral * integral;
         let (drive, brake) = self.torque_limits;
         if !(wheel_torque > drive && error > 0.0 || wheel_torque < -brake && error < 0.0) {
             self.speed_error_integral = integral;
         }
         let finished = station + reach >= self.path.length();
         Commands { steer_torque, wheel_torque, target_roll, target_body_lean, station, lateral_error, target_speed, finished }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GAINS: RiderGains = RiderGains {
+        preview: 1.0, min_preview_distance: 4.0, roll: 150.0, roll_rate: 30.0, steer_rate: 6.0, speed: 120.0,
+        speed_integral: 30.0, speed_preview: 0.5, max_lean: 1.0, body_lean: 0.0, max_body_lean: 0.5,
+    };
+
+    /// A straight along x braking at `a` m/s^2 from `v0` m/s (v^2 = v0^2 - 2 a s).
+    fn braking_path(v0: f64, a: f64) -> Path {
+        let ds = 0.5;
+        let n = 401;
+        let s = |i: usize| ds * i as f64;
+        Path {
+            ds,
+            x: (0..n).map(s).collect(),
+            y: vec![0.0; n],
+            speed: (0..n).map(|i| (v0 * v0 - 2.0 * a * s(i)).max(1.0).sqrt()).collect(),
+        }
+    }
+
+    #[test]
+    fn on_the_target_speed_the_wheel_torque_is_what_the_bike_needs() {
+        // On the path at its speed, no error: the torque is the mass's
+        // m a R and the drag's c v^2, by hand.
+        let (v0, a, m_r, c) = (40.0, 8.0, 235.0 * 0.31, 0.5 * 1.225 * 0.3 * 0.31);
+        let ff = SpeedFeedforward { torque_per_acceleration: m_r, torque_per_speed_squared: c };
+        // The speed loop's gains off: the feedforward alone.
+        let gains = RiderGains { speed: 0.0, speed_integral: 0.0, ..GAINS };
+        let mut rider = Rider::new(braking_path(v0, a), gains, ff, 9.81, (600.0, 1200.0)).unwrap();
+        // At s = 50 m the target 0.5 s ahead is where the path's speed is, at the present speed v.
+        let s = 50.0;
+        let v_here = (v0 * v0 - 2.0 * a * s).sqrt();
+        // The speed the bike has when the point 0.5 v ahead is at v: solve v = v(s + 0.5 v) by iteration.
+        let mut v = v_here;
+        for _ in 0..100 {
+            v = (v0 * v0 - 2.0 * a * (s + 0.5 * v)).sqrt();
+        }
+        let sensed = Sensed { x: s, y: 0.0, heading: 0.0, speed: v, roll: 0.0, roll_rate: 0.0, steer_rate: 0.0 };
+        let c_out = rider.command(&sensed, 1e-3);
+        // The path's speed is linear between its 0.5 m samples: off v by at
+        // most ds^2 |v''| / 8 = 1.3e-4 m/s here, and the mean acceleration
+        // of v^2 / 2 from here to there by 6e-5 of itself.
+        assert!((c_out.target_speed - v).abs() < 2e-4, "{} {v}", c_out.target_speed);
+        // The path's mean acceleration from here to there is -a (v^2 linear in s).
+        let expected = -m_r * a + c * v * v;
+        assert!((c_out.wheel_torque - expected).abs() < 1e-4 * expected.abs(), "{} {expected}", c_out.wheel_torque);
+    }
+
+    #[test]
+    fn a_negative_or_non_finite_feedforward_is_refused() {
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            let ff = SpeedFeedforward { torque_per_acceleration: bad, torque_per_speed_squared: 0.0 };
+            let e = Rider::new(braking_path(30.0, 5.0), GAINS, ff, 9.81, (600.0, 1200.0)).err().unwrap();
+            assert!(e.to_string().contains("bike.speed_feedforward"), "{e}");
+        }
     }
 }
