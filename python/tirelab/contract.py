@@ -424,6 +424,7 @@ class RiderGains(CoreModel):
     max_lean: float
     body_lean: float
     max_body_lean: float
+    grip_pace: float
 
 
 class SpeedFeedforward(CoreModel):

@@ -190,6 +190,10 @@ class RiderGains(Spec):
     #: target roll (0: in line with the bike; hanging off, 0.3 or so), and its largest.
     body_lean: float = Field(default=0.0, ge=0, le=1)
     max_body_lean: Angle = Field(default=math.radians(30), ge=0, lt=math.radians(60))
+    #: The pace with the tires' grip: the plan's speed times the lower grip
+    #: factor of the two tires to this power (0: the plan whatever the grip;
+    #: 0.5: the speed of a grip-limited bend, v^2 ~ mu).
+    grip_pace: float = Field(default=0.0, ge=0, le=1)
 
 
 class UpperBody(Spec):

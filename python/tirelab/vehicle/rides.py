@@ -218,7 +218,8 @@ def _unit_of(column: str) -> tuple[str, float, float]:
 #: The unit of each rider gain (`Bike.rider_gains`), for overrides given as numbers or quantities.
 GAIN_UNITS = {"preview": "s", "min_preview_distance": "m", "roll": "N*m/rad", "roll_rate": "N*m*s/rad",
               "steer_rate": "N*m*s/rad", "speed": "N*m*s/m", "speed_integral": "N*m/m", "speed_preview": "s",
-              "max_lean": "rad", "body_lean": "dimensionless", "max_body_lean": "rad"}
+              "max_lean": "rad", "body_lean": "dimensionless", "max_body_lean": "rad",
+              "grip_pace": "dimensionless"}
 
 
 def _gains(bike: Bike, gains: dict | None) -> core.RiderGains:

@@ -424,6 +424,7 @@ impl BikeModel {
             roll,
             roll_rate: w[0] * forward[0] + w[1] * forward[1] + w[2] * forward[2],
             steer_rate: s.qvel[self.cfg.steer_dof],
+            grip: self.front.tire.output().state.grip.min(self.rear.tire.output().state.grip),
         };
         (sensed, forward[2].clamp(-1.0, 1.0).asin())
     }
@@ -823,7 +824,7 @@ mod tests {
             "aero": {"drag_area": 0.3, "lift_area": 0.0, "air_density": 1.225, "centre_of_pressure": [0.0, 0.0, 0.0]},
             "path": {"ds": 0.1, "x": (0..n).map(|i| 0.1 * i as f64).collect::<Vec<_>>(), "y": vec![0.0; n], "speed": vec![V; n]},
             "gains": {"preview": 1.0, "min_preview_distance": 4.0, "roll": 0.0, "roll_rate": 0.0, "steer_rate": 0.0, "speed": 0.0,
-                      "speed_integral": 0.0, "speed_preview": 0.5, "max_lean": 1.0, "body_lean": 0.0, "max_body_lean": 0.5},
+                      "speed_integral": 0.0, "speed_preview": 0.5, "max_lean": 1.0, "body_lean": 0.0, "max_body_lean": 0.5, "grip_pace": 0.0},
             "speed_feedforward": {"torque_per_acceleration": 0.0, "torque_per_speed_squared": 0.0},
             "t_air": 298.15, "t_track": 308.15, "road_grip": 1.0, "gravity": 9.81, "crash_roll": 1.2, "max_path_error": 5.0,
             "record_interval": 0.01,

@@ -63,6 +63,11 @@ pub struct RiderGains {
     /// line with the bike), and its largest, rad.
     pub body_lean: f64,
     pub max_body_lean: f64,
+    /// How the rider's pace follows the tires' grip: the plan's speed times
+    /// the lower grip factor of the two tires to this power (0: the plan
+    /// whatever the grip; 1/2: the speed of a grip-limited bend, v^2 ~ mu,
+    /// as a rider builds the pace while cold tires warm, or rides a wet road slower).
+    pub grip_pace: f64,
 }
 
 /// What the rider knows of the bike: the wheel torque that accelerates it
@@ -88,6 +93,8 @@ pub struct Sensed {
     pub roll: f64,
     pub roll_rate: f64,
     pub steer_rate: f64,
+    /// The lower of the two tires' grip factors (1: the grip the plan is for).
+    pub grip: f64,
 }
 
 /// What the rider does.
@@ -171,9 +178,12 @@ impl Rider {
         if f.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(ConfigError::new("bike.speed_feedforward", "must be finite and not negative"));
         }
-        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.speed_preview, gains.max_lean, gains.body_lean, gains.max_body_lean];
+        let g = [gains.preview, gains.min_preview_distance, gains.roll, gains.roll_rate, gains.steer_rate, gains.speed, gains.speed_integral, gains.speed_preview, gains.max_lean, gains.body_lean, gains.max_body_lean, gains.grip_pace];
         if g.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(ConfigError::new("rider.gains", "must be finite and not negative"));
+        }
+        if gains.grip_pace > 1.0 {
+            return Err(ConfigError::new("rider.gains.grip_pace", "must be between 0 and 1"));
         }
         Ok(Self { path, gains, feedforward, gravity, nearest: 0, speed_error_integral: 0.0, torque_limits })
     }
@@ -216,11 +226,13 @@ impl Rider {
         let target_body_lean = (g.body_lean * target_roll).clamp(-g.max_body_lean, g.max_body_lean);
         let steer_torque = -g.roll * (s.roll - target_roll) - g.roll_rate * s.roll_rate - g.steer_rate * s.steer_rate;
         let ahead = station + g.speed_preview * s.speed.abs();
-        let target_speed = self.path.at(ahead).2;
+        // The pace the grip allows: speeds times `pace`, so accelerations times its square.
+        let pace = s.grip.max(0.0).powf(g.grip_pace);
+        let target_speed = pace * self.path.at(ahead).2;
         let error = target_speed - s.speed;
         let integral = self.speed_error_integral + error * dt;
         let ff = self.feedforward;
-        let needed = ff.torque_per_acceleration * self.path.acceleration(station, ahead) + ff.torque_per_speed_squared * s.speed * s.speed.abs();
+        let needed = ff.torque_per_acceleration * pace * pace * self.path.acceleration(station, ahead) + ff.torque_per_speed_squared * s.speed * s.speed.abs();
         let wheel_torque = needed + g.speed * error + g.speed_integral * integral;
         let (drive, brake) = self.torque_limits;
         if !(wheel_torque > drive && error > 0.0 || wheel_torque < -brake && error < 0.0) {
@@ -237,7 +249,7 @@ mod tests {
 
     const GAINS: RiderGains = RiderGains {
         preview: 1.0, min_preview_distance: 4.0, roll: 150.0, roll_rate: 30.0, steer_rate: 6.0, speed: 120.0,
-        speed_integral: 30.0, speed_preview: 0.5, max_lean: 1.0, body_lean: 0.0, max_body_lean: 0.5,
+        speed_integral: 30.0, speed_preview: 0.5, max_lean: 1.0, body_lean: 0.0, max_body_lean: 0.5, grip_pace: 0.0,
     };
 
     /// A straight along x braking at `a` m/s^2 from `v0` m/s (v^2 = v0^2 - 2 a s).
@@ -270,7 +282,7 @@ mod tests {
         for _ in 0..100 {
             v = (v0 * v0 - 2.0 * a * (s + 0.5 * v)).sqrt();
         }
-        let sensed = Sensed { x: s, y: 0.0, heading: 0.0, speed: v, roll: 0.0, roll_rate: 0.0, steer_rate: 0.0 };
+        let sensed = Sensed { x: s, y: 0.0, heading: 0.0, speed: v, roll: 0.0, roll_rate: 0.0, steer_rate: 0.0, grip: 1.0 };
         let c_out = rider.command(&sensed, 1e-3);
         // The path's speed is linear between its 0.5 m samples: off v by at
         // most ds^2 |v''| / 8 = 1.3e-4 m/s here, and the mean acceleration
@@ -279,6 +291,30 @@ mod tests {
         // The path's mean acceleration from here to there is -a (v^2 linear in s).
         let expected = -m_r * a + c * v * v;
         assert!((c_out.wheel_torque - expected).abs() < 1e-4 * expected.abs(), "{} {expected}", c_out.wheel_torque);
+    }
+
+    #[test]
+    fn the_pace_follows_the_grip_as_a_grip_limited_bend_does() {
+        // At grip 0.81 and grip_pace 1/2: the plan's speed times 0.9 and its
+        // acceleration times 0.81 (v^2 ~ mu); at grip_pace 0 the plan itself.
+        let (v0, a, m_r) = (40.0, 8.0, 70.0);
+        let ff = SpeedFeedforward { torque_per_acceleration: m_r, torque_per_speed_squared: 0.0 };
+        let s = 50.0;
+        let command = |pace: f64, grip: f64, speed: f64| {
+            let gains = RiderGains { speed: 0.0, speed_integral: 0.0, grip_pace: pace, ..GAINS };
+            let mut rider = Rider::new(braking_path(v0, a), gains, ff, 9.81, (600.0, 1200.0)).unwrap();
+            rider.command(&Sensed { x: s, y: 0.0, heading: 0.0, speed, roll: 0.0, roll_rate: 0.0, steer_rate: 0.0, grip }, 1e-3)
+        };
+        let v = 30.0;
+        let planned = command(0.0, 0.81, v);
+        let paced = command(0.5, 0.81, v);
+        assert!((paced.target_speed - 0.9 * planned.target_speed).abs() < 1e-12 * planned.target_speed);
+        assert!((paced.wheel_torque - 0.81 * planned.wheel_torque).abs() < 1e-12 * planned.wheel_torque.abs());
+        assert!((command(0.5, 1.0, v).target_speed - planned.target_speed).abs() < 1e-12 * planned.target_speed);
+        // A grip_pace beyond 1 is refused.
+        let gains = RiderGains { grip_pace: 1.5, ..GAINS };
+        let e = Rider::new(braking_path(v0, a), gains, ff, 9.81, (600.0, 1200.0)).err().unwrap();
+        assert!(e.to_string().contains("grip_pace"), "{e}");
     }
 
     #[test]
