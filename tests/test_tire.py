@@ -22,6 +22,27 @@ def test_shipped_tires_load_with_derived_sizes():
     assert front.spec.materials == rear.spec.materials  # inherited through `base`
 
 
+def test_each_shipped_tire_and_its_magic_formula_are_one_tire():
+    """The thermal tire and the .tir it names agree on what both hold (one
+    owner each in a run: the YAML's; a mismatch would mean two tires): the
+    unloaded radius and width, the inflation pressure, the vertical
+    stiffness at it (the YAML's patch law). And that stiffness is within 10 %
+    of a pressurized torus pressed flat (measured 3.9-5.8 %), which carries p
+    times its patch, an ellipse of semi-axes sqrt(2 R0 d) and sqrt(2 rho d):
+    k = 2 pi p sqrt(R0 rho)."""
+    for name in ("rear_180_55_ZR17", "front_120_70_ZR17", "rear_115_75_R17", "front_95_75_R17"):
+        tire = tirelab.Tire.load(name)
+        tir = tirelab.MagicFormula.of_tire(tire).tir
+        g, cp, p = tire.spec.geometry, tire.spec.contact_patch, tire.spec.inflation.pressure
+        assert tir["UNLOADED_RADIUS"] == pytest.approx(g.unloaded_radius, abs=1e-4), name
+        assert tir["WIDTH"] == pytest.approx(g.section_width, rel=1e-9), name
+        assert tir["INFLPRES"] == pytest.approx(p, rel=1e-9), name
+        k = cp.stiffness_at_zero_pressure + cp.stiffness_per_bar * p / 1e5
+        assert tir["VERTICAL_STIFFNESS"] == pytest.approx(k, rel=2e-3), name
+        membrane = 2 * math.pi * p * math.sqrt(g.unloaded_radius * g.crown_radius)
+        assert abs(k / membrane - 1) < 0.10, (name, k, membrane)
+
+
 def test_every_section_names_its_source():
     for name in tirelab.Tire.names():
         spec = tirelab.Tire.load(name).spec

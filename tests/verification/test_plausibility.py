@@ -1,9 +1,13 @@
-"""Plausibility: the shipped Pre-Moto3 on the shipped test circuit for a
-stint of 8 laps (about 4 min), from cold and from warmers, against the
+"""Plausibility: the shipped Pre-Moto3 on its Moto3-size slicks
+(`pre_moto3_moto3_tires`) on the shipped test circuit for a stint of 8 laps
+(about 4 min) at a racer's pace, from cold and from warmers, against the
 magnitudes racing tires are published to reach (docs/validation.md,
-plausibility). The tests assert what the physics gives (signs, orders,
-bounds the model must respect); the table of figures beside the published
-ranges is printed by
+plausibility). The pace: the lap planned at 11 m/s^2 lateral and 9 m/s^2
+of braking (1.12 g and 0.92 g, for tires in their window), ridden at the
+square root of the tires' grip factor (`grip_pace` 0.5: slower while they
+are cold). The tests assert what the physics gives (signs, orders, bounds
+the model must respect); the table of figures beside the published ranges
+is printed by
 
     python tests/verification/test_plausibility.py
 """
@@ -17,6 +21,10 @@ from tirelab.vehicle.bike import Bike
 
 LAPS = 8
 C = 273.15
+BIKE = "pre_moto3_moto3_tires"
+#: A racer's pace (module docstring).
+PACE = dict(lateral_acceleration="11 m/s^2", braking="9 m/s^2")
+GAINS = {"grip_pace": 0.5}
 
 
 @cache
@@ -24,7 +32,7 @@ def stint(start: str, dp: float = 0.0, laps: int = LAPS):
     """The ride of `laps` laps from cold (the air's temperature) or from
     warmers (60 min at 80 degC, then 2 min waiting at 25 degC), every cold
     pressure changed by `dp` bar."""
-    bike = Bike.load("pre_moto3")
+    bike = Bike.load(BIKE)
     for end in ("front", "rear"):
         tire = bike.tires[end]
         bike.tires[end] = tire.override({"inflation.pressure": f"{tire.spec.inflation.pressure / 1e5 + dp} bar"})
@@ -32,7 +40,7 @@ def stint(start: str, dp: float = 0.0, laps: int = LAPS):
     if start == "warm":
         init = {e: tirelab.warm(bike.tires[e], temperature="80 degC", duration="60 min", wait="2 min")
                 for e in ("front", "rear")}
-    return tirelab.ride(bike, mv.lap(laps=laps), initial_temperature=init)
+    return tirelab.ride(bike, mv.lap(laps=laps, **PACE), initial_temperature=init, gains=GAINS)
 
 
 def straight_drop(channels, window: float = 10.0) -> float:
@@ -44,6 +52,11 @@ def straight_drop(channels, window: float = 10.0) -> float:
             j += 1
         drop = max(drop, temp[j:i + 1].max() - temp[i])
     return drop
+
+
+def window(end: str) -> str:
+    w = Bike.load(BIKE).tires[end].spec.window
+    return f"window {w.lower - C:.0f}-{w.upper - C:.0f} degC (shipped compound)"
 
 
 def figures() -> list[tuple[str, str, str]]:
@@ -60,7 +73,7 @@ def figures() -> list[tuple[str, str, str]]:
             (f"{end}: inner air, 8 laps from cold", "about 40-70 degC", f"{c['T_inner_air'].iloc[-1] - C:.1f} degC"),
             (f"{end}: tread base (4-6 mm deep, band mean) after the stint, from cold / warmers", "90-130 degC (5-10 mm)",
              f"{c['T_tread_base'].iloc[-1] - C:.1f} / {w['T_tread_base'].iloc[-1] - C:.1f} degC"),
-            (f"{end}: tread core, peak from cold / from warmers", "window 80-110 degC (shipped)",
+            (f"{end}: tread core, peak from cold / from warmers", window(end),
              f"{c['T_tread_core'].max() - C:.1f} / {w['T_tread_core'].max() - C:.1f} degC"),
             (f"{end}: tread surface, largest fall in 10 s", "15-45 K (derived)", f"{straight_drop(c):.1f} K"),
             (f"{end}: layer order at the end, from cold (surface, core, base, belt)", "core warmest of the tread",
@@ -89,26 +102,30 @@ def test_a_stint_from_cold_warms_the_tires_and_their_air():
         assert last["T_rim"] < last["T_inner_air"] < last["T_inner_liner"], end
 
 
-def test_a_stint_from_warmers_starts_where_they_left_it_and_settles():
-    """From warmers the tires start near 75 degC in the tread and cool
-    towards what this bike's heat input holds (the riding of the default
-    lap, 0.8 g, heats each tire by about 1 to 1.6 kW: docs/validation.md);
-    the tread core ends within 10 K of where the stint from cold is
-    heading, and warmer than it."""
+def test_from_warmers_the_tread_warms_into_its_window():
+    """From warmers the tread starts near 73 degC (after the 2 min wait)
+    and, at the racer's pace, warms into its window: the tread core ends
+    warmer than it started and at most 3 K below the window's lower edge
+    (measured: front 75.9 degC against 75, rear 81.1 against 80: both
+    inside), and warmer than the stint from cold."""
     cold, warm = stint("cold"), stint("warm")
+    bike = Bike.load(BIKE)
     for end in ("front", "rear"):
         c, w = getattr(cold, end).channels, getattr(warm, end).channels
-        assert w["T_tread_core"].iloc[0] > 70 + C
-        assert w["T_tread_core"].iloc[-1] < w["T_tread_core"].iloc[0]
-        assert w["T_tread_core"].iloc[-1] > c["T_tread_core"].iloc[-1]
+        core = w["T_tread_core"]
+        assert core.iloc[0] > 70 + C
+        assert core.iloc[-1] > core.iloc[0] + 1.0, end
+        assert core.iloc[-1] > bike.tires[end].spec.window.lower - 3.0, (end, core.iloc[-1] - C)
+        assert core.iloc[-1] > c["T_tread_core"].iloc[-1]
 
 
 def test_lower_pressure_runs_hotter_with_a_larger_patch():
     """The pressure lever, 4 laps from cold at the shipped cold pressures
     -0.2, +0 and +0.2 bar: a lower pressure gives a larger patch and more
     rolling loss (Cossalter's f grows as 1/p), so every band layer ends
-    warmer (measured rear tread core 43.11 / 42.54 / 42.12 degC, belt 39.64
-    / 38.87 / 38.27 degC); the same lap needs the same forces."""
+    warmer (measured rear tread core 50.29 / 49.34 / 48.59 degC, belt 45.92
+    / 44.75 / 43.81 degC; front core 49.42 / 48.42 / 47.59); the same lap
+    needs the same forces."""
     runs = [stint("cold", dp, laps=4) for dp in (-0.2, 0.0, 0.2)]
     for end in ("front", "rear"):
         last = [getattr(r, end).channels.iloc[-1] for r in runs]

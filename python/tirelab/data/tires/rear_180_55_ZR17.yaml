@@ -95,7 +95,7 @@ contact_patch:
     assumption giving 190 N/mm at 1.9 bar, within the range reported for 180/55
     rears (Cossalter, Motorcycle Dynamics, 2006, ch. 2)
   model: toroidal
-  stiffness_at_zero_pressure: 40 N/mm
+  stiffness_at_zero_pressure: 38 N/mm
   stiffness_per_bar: 80 N/mm
 
 heat_exchange:
