@@ -134,14 +134,15 @@ def test_a_killed_write_is_cleaned_by_the_next(tmp_path, slalom_5s):
 
 
 def test_demo(tmp_path):
-    """The demo rides the Pre-Moto3 through the slalom on both lines (a short one here)."""
-    r = tirelab("demo", "--out", tmp_path / "demo", "--cones", "3")
+    """The demo rides the Pre-Moto3 through the slalom on both lines and a
+    race stint from warmers (short ones here)."""
+    r = tirelab("demo", "--out", tmp_path / "demo", "--cones", "3", "--laps", "1")
     assert r.returncode == 0, r.stderr
-    for line in ("tight", "wide"):
+    for run in ("slalom_tight", "slalom_wide", "race_stint"):
         for name in ("vehicle.csv", "front.csv", "rear.csv", "ride.png", "summary.json"):
-            assert (tmp_path / "demo" / f"slalom_{line}" / name).exists()
+            assert (tmp_path / "demo" / run / name).exists()
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
-    assert set(summary) == {"pre_moto3 slalom tight", "pre_moto3 slalom wide"}
+    assert set(summary) == {"pre_moto3 slalom tight", "pre_moto3 slalom wide", "pre_moto3_moto3_tires 1 laps from warmers"}
     assert all(s["crashed"] is None and s["rear"]["mean_abs_Fy[N]"] > 10 for s in summary.values())
     assert "rides: rear and front tires" in r.stdout
 

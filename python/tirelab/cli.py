@@ -341,13 +341,15 @@ def _ride_with_progress(bike, maneuver, **kw):
 def _print_ride(summaries: dict[str, dict]) -> None:
     table = Table(title="rides: rear and front tires")
     for col in ("ride", "t [s]", "mean speed [m/s]", "peak roll [deg]", "rear |Fx| [N]", "rear |Fy| [N]",
-                "rear core [degC]", "front core [degC]", "rear IR centre [degC]", "real time x", "crashed"):
+                "rear core [degC]", "front core [degC]", "rear IR centre [degC]", "in window rear / front [s]",
+                "real time x", "crashed"):
         table.add_column(col, justify="right")
     for name, s in summaries.items():
         table.add_row(name, f"{s['duration[s]']:.1f}", f"{s['mean_speed[m/s]']:.2f}", f"{s['peak_abs_roll[deg]']:.1f}",
                       f"{s['rear']['mean_abs_Fx[N]']:.0f}", f"{s['rear']['mean_abs_Fy[N]']:.0f}",
                       f"{s['rear']['final_T_tread_core[degC]']:.2f}", f"{s['front']['final_T_tread_core[degC]']:.2f}",
                       f"{s['rear']['final_T_ir_centre[degC]']:.2f}",
+                      f"{s['rear']['time_in_window[s]']:.0f} / {s['front']['time_in_window[s]']:.0f}",
                       f"{s['realtime_factor[-]']:.0f}", s["crashed"] or "-")
     out.print(table)
 
@@ -391,11 +393,15 @@ def ride_command(
 
 @app.command()
 def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder for the demo results"),
-         cones: int = typer.Option(30, help="slalom cones (18 m apart)")):
+         cones: int = typer.Option(30, help="slalom cones (18 m apart)"),
+         laps: int = typer.Option(8, help="laps of the race stint")):
     """Ride the source paper's Pre-Moto3 through its slalom on both lines (tight, path A; wide, path B),
+    and on Moto3-size slicks a race stint from warmers (laps of the test circuit at a racer's pace),
     both tires coupled with 16 ribs; write each ride (vehicle, both tires, figure) and print the summary."""
     from .vehicle import Bike
     from .vehicle import maneuvers as mv
+
+    from . import warmers
 
     _out_folder(out_dir)
     bike = Bike.load("pre_moto3")
@@ -404,10 +410,19 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
         result = _ride_with_progress(bike, mv.slalom(line=line, cones=cones))
         result.write(out_dir / f"slalom_{line}")
         summaries[f"pre_moto3 slalom {line}"] = result.summary()
+    # A race stint: the same bike on Moto3-size slicks, from warmers, 8 laps at
+    # a racer's pace (ridden at the square root of the tires' grip factor).
+    racer = Bike.load("pre_moto3_moto3_tires")
+    warm = {end: warmers.warm(racer.tires[end], temperature="80 degC", duration="60 min", wait="2 min")
+            for end in ("front", "rear")}
+    result = _ride_with_progress(racer, mv.lap(laps=laps, lateral_acceleration="11 m/s^2", braking="9 m/s^2"),
+                                 initial_temperature=warm, gains={"grip_pace": 0.5})
+    result.write(out_dir / "race_stint")
+    summaries[f"pre_moto3_moto3_tires {laps} laps from warmers"] = result.summary()
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
     _print_ride(summaries)
-    out.print(f"demo results and figures in {out_dir}/ (slalom_tight/, slalom_wide/: vehicle.csv, front.csv, "
-              "rear.csv, ride.png; summary.json)")
+    out.print(f"demo results and figures in {out_dir}/ (slalom_tight/, slalom_wide/, race_stint/: vehicle.csv, "
+              "front.csv, rear.csv, ride.png; summary.json)")
 
 
 def _version(value: bool) -> None:

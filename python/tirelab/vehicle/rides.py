@@ -129,8 +129,12 @@ class RideResult:
             "peak_abs_roll[deg]": float(np.degrees(v["roll"].abs().max())),
             "realtime_factor[-]": float((v.index[-1] - v.index[0]) / self.wall_time) if self.wall_time > 0 else None,
         }
+        from ..metrics import window_summary
+
         for end, tire in (("front", self.front), ("rear", self.rear)):
             f = tire.forces
+            w = self.bike.tires[end].spec.window
+            window = window_summary(tire.channels, w.lower, w.optimum, w.upper)["window"]
             out[end] = {
                 "mean_abs_Fx[N]": float(f["Fx"].abs().mean()),
                 "mean_abs_Fy[N]": float(f["Fy"].abs().mean()),
@@ -138,6 +142,9 @@ class RideResult:
                 "final_T_tread_core[degC]": float(f["T_tread_core"].iloc[-1] - 273.15),
                 # What the infrared sensor reads at the centre third (NaN without one).
                 "final_T_ir_centre[degC]": float(f["T_ir_centre"].iloc[-1] - 273.15),
+                # The tread core against the compound's window (`metrics.window_summary`).
+                "warm_up_time[s]": window["warm_up_time[s]"],
+                "time_in_window[s]": window["time_in[s]"],
                 "dissipated[J]": {k: float(x) for k, x in self.dissipated[end].items()},
             }
         return out

@@ -2,7 +2,7 @@
 # R17: Dunlop's Moto3 allocation) in place of the 600-class sizes the base
 # file fits. The frame and its points are the base's: the smaller wheels
 # (radii 287.2 and 302.2 mm, 12.8 mm less each) sit the bike 12.8 mm lower and
-# shorten the trail by about 4 mm.
+# shorten the trail by 4.6 mm (71.5 mm).
 base: pre_moto3
 name: pre_moto3_moto3_tires
 description: Pre-Moto3 prototype on Moto3-size slicks (95/75 R17, 115/75 R17), fork angle 19.8 deg, swingarm 506 mm
