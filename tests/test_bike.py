@@ -14,7 +14,7 @@ from tirelab.errors import ParameterError
 from tirelab.vehicle import Bike
 from tirelab.vehicle.multibody import GRAVITY, Multibody
 
-SHIPPED = ("meijaard_benchmark", "pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526")
+SHIPPED = ("meijaard_benchmark", "pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526", "pre_moto3_moto3_tires")
 
 
 @pytest.mark.parametrize("name", SHIPPED)

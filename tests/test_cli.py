@@ -142,7 +142,7 @@ def test_demo(tmp_path):
         for name in ("vehicle.csv", "front.csv", "rear.csv", "ride.png", "summary.json"):
             assert (tmp_path / "demo" / run / name).exists()
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
-    assert set(summary) == {"pre_moto3 slalom tight", "pre_moto3 slalom wide", "pre_moto3_moto3_tires 1 laps from warmers"}
+    assert set(summary) == {"pre_moto3 slalom tight", "pre_moto3 slalom wide", "pre_moto3_moto3_tires 1 lap from warmers"}
     assert all(s["crashed"] is None and s["rear"]["mean_abs_Fy[N]"] > 10 for s in summary.values())
     assert "rides: rear and front tires" in r.stdout
 

@@ -44,7 +44,21 @@ def test_the_tires_heat_and_the_summary_says_so(slaloms):
     for end in ("front", "rear"):
         assert s[end]["peak_T_tread_core[degC]"] > 25.0  # from 25 degC
         assert s[end]["dissipated[J]"]["sliding"] > 0
+        # A slalom from 25 degC never reaches the window: no warm-up, no time in it.
+        assert s[end]["warm_up_time[s]"] is None and s[end]["time_in_window[s]"] == 0.0
     assert s["crashed"] is None and s["mean_speed[m/s]"] > 5
+
+
+def test_the_summary_times_the_window_by_the_tread_core():
+    """Warm-up time and time in the window are the tread core's against the
+    compound's window (`metrics.window_summary`): from 100 degC, inside the
+    80-110 window from the start, a straight of a few seconds is all in it."""
+    r = ride("pre_moto3", mv.straight(length="60 m", speed="12 m/s"), initial_temperature="100 degC")
+    for end in ("front", "rear"):
+        s = r.summary()[end]
+        duration = r.summary()["duration[s]"]
+        assert s["warm_up_time[s]"] == 0.0
+        assert s["time_in_window[s]"] == pytest.approx(duration, abs=0.02), (end, s, duration)
 
 
 def test_the_names_the_issue_gives(slaloms):
@@ -182,7 +196,7 @@ def test_a_slippery_road_is_a_crash_where_a_dry_one_is_not():
         ride("pre_moto3", turn, road_grip=0.0)
 
 
-@pytest.mark.parametrize("bike", ["pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526"])
+@pytest.mark.parametrize("bike", ["pre_moto3", "pre_moto3_fork_24.8", "pre_moto3_swingarm_526", "pre_moto3_moto3_tires"])
 def test_the_default_gains_ride_every_shipped_bike_from_5_to_40_m_s(bike):
     """Steady turns at a third of g at 5 and 40 m/s and lane changes (3.5 m,
     at most 0.61 g on the line) at 5 and 40 m/s: no crash, and over the last 5 s of each turn the roll within 2 deg

@@ -27,10 +27,12 @@ def test_each_shipped_tire_and_its_magic_formula_are_one_tire():
     owner each in a run: the YAML's; a mismatch would mean two tires): the
     unloaded radius and width, the inflation pressure, the vertical
     stiffness at it (the YAML's patch law). And that stiffness is within 10 %
-    of a pressurized torus pressed flat (measured 3.9-5.8 %), which carries p
+    of a pressurized torus pressed flat (measured 4.9-5.8 %), which carries p
     times its patch, an ellipse of semi-axes sqrt(2 R0 d) and sqrt(2 rho d):
     k = 2 pi p sqrt(R0 rho)."""
-    for name in ("rear_180_55_ZR17", "front_120_70_ZR17", "rear_115_75_R17", "front_95_75_R17"):
+    names = tirelab.Tire.names()
+    assert {"rear_180_55_ZR17", "front_120_70_ZR17", "rear_115_75_R17", "front_95_75_R17"} <= set(names)
+    for name in names:
         tire = tirelab.Tire.load(name)
         tir = tirelab.MagicFormula.of_tire(tire).tir
         g, cp, p = tire.spec.geometry, tire.spec.contact_patch, tire.spec.inflation.pressure

@@ -418,7 +418,7 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
     result = _ride_with_progress(racer, mv.lap(laps=laps, lateral_acceleration="11 m/s^2", braking="9 m/s^2"),
                                  initial_temperature=warm, gains={"grip_pace": 0.5})
     result.write(out_dir / "race_stint")
-    summaries[f"pre_moto3_moto3_tires {laps} laps from warmers"] = result.summary()
+    summaries[f"pre_moto3_moto3_tires {laps} lap{'s' if laps > 1 else ''} from warmers"] = result.summary()
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
     _print_ride(summaries)
     out.print(f"demo results and figures in {out_dir}/ (slalom_tight/, slalom_wide/, race_stint/: vehicle.csv, "

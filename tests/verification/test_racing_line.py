@@ -124,3 +124,31 @@ def test_the_speed_profile_brakes_within_the_g_g_ellipse():
     print(f"\nspeed profile into a clothoid: v0 {exact:.3f} m/s exact, errors {errors}, orders {orders}")
     assert errors[1] < 3e-3
     assert all(0.8 < p < 1.2 for p in orders)
+
+
+def test_the_speed_profile_drives_out_within_the_g_g_ellipse():
+    """The forward pass, the same way: out of a 1/40 m arc through a clothoid
+    to the straight over 100 m, driving at 5 m/s^2 at most: d(v^2)/ds = 2 a
+    sqrt(1 - (v^2 kappa / a_lat)^2) forwards from the arc's speed; the speed
+    at the clothoid's end against scipy's solution, first order (printed),
+    within 0.3 % at 0.5 m (measured 0.064 %)."""
+    from scipy.integrate import solve_ivp
+
+    a_lat, a, k_max, arc, length = 10.0, 5.0, 1.0 / 40.0, 20.0, 100.0
+    kappa_of = lambda s: k_max * min(1.0, max(0.0, 1 - (s - arc) / length))  # noqa: E731
+    ode = solve_ivp(lambda s, w: [2 * a * math.sqrt(max(0.0, 1 - (w[0] * kappa_of(s) / a_lat) ** 2))],
+                    (arc, arc + length), [a_lat / k_max], rtol=1e-10, atol=1e-10)
+    exact = math.sqrt(ode.y[0, -1])
+    errors = []
+    for ds in (1.0, 0.5, 0.25):
+        s = np.arange(0.0, arc + length + ds / 2, ds)
+        kappa = np.array([kappa_of(x) for x in s])
+        v = mv.speed_profile(kappa, 80.0, a_lat, a, 8.0, ds=ds, start=math.sqrt(a_lat / k_max))
+        errors.append(abs(v[-1] - exact) / exact)
+        ax = np.diff(v * v) / (2 * ds)
+        share = (ax / np.where(ax < 0, 8.0, a)) ** 2 + (v[:-1] ** 2 * kappa[:-1] / a_lat) ** 2
+        assert share.max() <= 1 + 1e-9
+    orders = [math.log2(errors[i] / errors[i + 1]) for i in range(2)]
+    print(f"\nspeed profile out of a clothoid: v {exact:.3f} m/s exact, errors {errors}, orders {orders}")
+    assert errors[1] < 3e-3
+    assert all(0.8 < p < 1.2 for p in orders)

@@ -1,6 +1,6 @@
 """Step convergence of the ride: halving the multibody step (the tires
 stepped with it) changes the slalom's mean tire forces and mean speed by
-under 1 % (the issue's bound; measured at most 0.05 %; docs/validation.md gives the whole study, 4 to 0.25 ms)."""
+under 1 % (the issue's bound; measured at most 0.48 %; docs/validation.md gives the whole study, 4 to 0.25 ms)."""
 
 import numpy as np
 

@@ -246,6 +246,41 @@ impl TiredWheel {
     }
 }
 
+/// How the rider shares a brake torque between the wheels: the brakes'
+/// `front_share` at the front, but the rear's share at most the rear's
+/// share of the load, so that as the load moves forward the rider eases the
+/// rear brake and neither wheel is asked for more of its grip than the other
+/// once the rear is the lighter (the ideal distribution, braking forces in
+/// proportion to the loads); the total at most what keeps each wheel within
+/// its brake's limit at that split.
+struct BrakeSplit {
+    rear_share: f64,
+    largest: f64,
+}
+
+impl BrakeSplit {
+    fn new(brakes: &BrakesConfig, front_load: f64, rear_load: f64) -> Self {
+        let share = brakes.front_share;
+        let front_max = brakes.max_wheel_torque;
+        let rear_max = if share > 0.0 { front_max * (1.0 - share) / share } else { front_max };
+        let (f, r) = (front_load.max(0.0), rear_load.max(0.0));
+        let rear_share = if f + r > 0.0 { (1.0 - share).min(r / (f + r)) } else { 1.0 - share };
+        let limit = |max: f64, share: f64| if share > 0.0 { max / share } else { f64::INFINITY };
+        Self { rear_share, largest: limit(front_max, 1.0 - rear_share).min(limit(rear_max, rear_share)) }
+    }
+
+    /// The front and rear brake torques for a total `brake`, N m.
+    fn torques(&self, brake: f64) -> (f64, f64) {
+        let b = brake.min(self.largest);
+        (b * (1.0 - self.rear_share), b * self.rear_share)
+    }
+
+    /// The largest total brake torque at this split, N m.
+    fn largest(&self) -> f64 {
+        self.largest
+    }
+}
+
 /// Below this load on the other wheel the rider eases off the drive (the
 /// front lifting) or the brakes (the rear lifting), in proportion, N.
 const LIFT_LOAD: f64 = 150.0;
@@ -444,6 +479,9 @@ impl BikeModel {
         self.ledger.close(s);
         let (sensed, pitch) = self.sensed(s);
         self.pitch = pitch;
+        // The most the brakes give at the split the rider now uses (the speed loop's wind-up limit).
+        let split = BrakeSplit::new(&self.cfg.brakes, self.front.state.fz, self.rear.state.fz);
+        self.rider.set_brake_limit(split.largest());
         self.commands = self.rider.command(&sensed, dt);
         let rider_done = std::time::Instant::now();
         let frame = self.cfg.rear_frame_body;
@@ -456,17 +494,8 @@ impl BikeModel {
         let ease = |fz: f64| (fz / LIFT_LOAD).clamp(0.0, 1.0);
         self.drive_torque = u.clamp(0.0, self.cfg.drive.max_wheel_torque) * ease(self.front.state.fz);
         let brake = (-u).max(0.0) * ease(self.rear.state.fz);
-        let share = self.cfg.brakes.front_share;
-        let front_max = self.cfg.brakes.max_wheel_torque;
-        let rear_max = if share > 0.0 { front_max * (1.0 - share) / share } else { front_max };
-        // The rear's share, at most the rear's share of the load: as the
-        // load moves forward the rider eases the rear brake, so that neither
-        // wheel is asked for more of its grip than the other (the ideal
-        // distribution of the braking forces, in proportion to the loads).
-        let (front_load, rear_load) = (self.front.state.fz.max(0.0), self.rear.state.fz.max(0.0));
-        let rear_share = if front_load + rear_load > 0.0 { (1.0 - share).min(rear_load / (front_load + rear_load)) } else { 1.0 - share };
-        self.front.brake = (brake * (1.0 - rear_share)).min(front_max);
-        self.rear.brake = (brake * rear_share).min(rear_max);
+        let split = BrakeSplit::new(&self.cfg.brakes, self.front.state.fz, self.rear.state.fz);
+        (self.front.brake, self.rear.brake) = split.torques(brake);
         let mut contacts = [None, None];
         let mut brakes = [(0, 0.0); 2];
         for (i, w) in [&mut self.front, &mut self.rear].into_iter().enumerate() {
@@ -810,6 +839,32 @@ mod tests {
     /// and spinning at `omega` (rad/s, front and rear); no rider commands.
     const V: f64 = 20.0;
     const R0: f64 = 0.3149;
+
+    #[test]
+    fn the_rear_brake_eases_to_the_rears_share_of_the_load() {
+        // 70 % at the front, 800 N m there at most (the rear's 343 N m): by hand.
+        let brakes = BrakesConfig { front_share: 0.7, max_wheel_torque: 800.0 };
+        let rear_max = 800.0 * 0.3 / 0.7;
+        // The rear carrying more than 30 % of the load: the set split, to 800 / 0.7 N m in all.
+        let even = BrakeSplit::new(&brakes, 1000.0, 1000.0);
+        let (f, r) = even.torques(500.0);
+        assert!((f - 350.0).abs() < 1e-12 && (r - 150.0).abs() < 1e-12, "{f} {r}");
+        assert!((even.largest() - 800.0 / 0.7).abs() < 1e-9);
+        let (f, r) = even.torques(5000.0);
+        assert!((f - 800.0).abs() < 1e-9 && (r - rear_max).abs() < 1e-9, "{f} {r}");
+        // The rear carrying 10 %: 10 % of the brake there; the front's limit caps the total at 800 / 0.9.
+        let forward = BrakeSplit::new(&brakes, 1800.0, 200.0);
+        let (f, r) = forward.torques(500.0);
+        assert!((f - 450.0).abs() < 1e-12 && (r - 50.0).abs() < 1e-12, "{f} {r}");
+        assert!((forward.largest() - 800.0 / 0.9).abs() < 1e-9);
+        let (f, r) = forward.torques(5000.0);
+        assert!((f - 800.0).abs() < 1e-9 && (r - 800.0 / 9.0).abs() < 1e-9, "{f} {r}");
+        // The rear in the air: all at the front; both in the air: the set split.
+        let (f, r) = BrakeSplit::new(&brakes, 1500.0, 0.0).torques(500.0);
+        assert!(f == 500.0 && r == 0.0);
+        let (f, r) = BrakeSplit::new(&brakes, 0.0, 0.0).torques(500.0);
+        assert!((f - 350.0).abs() < 1e-12 && (r - 150.0).abs() < 1e-12);
+    }
 
     fn bike() -> BikeModel {
         use crate::tire::testing::{config, mf, thermal};

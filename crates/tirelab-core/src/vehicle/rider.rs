@@ -71,9 +71,10 @@ pub struct RiderGains {
 }
 
 /// What the rider knows of the bike: the wheel torque that accelerates it
-/// by 1 m/s^2 (its mass and the wheels' spin inertia times the rolling
-/// radius, N m s^2/m) and the one that holds its drag at 1 m/s (half the
-/// air density times the drag area and the radius, N m s^2/m^2).
+/// by 1 m/s^2 (its mass and the wheels' spin inertia times the rear's
+/// unloaded radius, N m s^2/m) and the one that holds its drag at 1 m/s
+/// (half the air density times the drag area and that radius, N m s^2/m^2).
+/// The rolling resistance (a few tens of newtons) is left to the PI.
 #[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpeedFeedforward {
@@ -186,6 +187,12 @@ impl Rider {
             return Err(ConfigError::new("rider.gains.grip_pace", "must be between 0 and 1"));
         }
         Ok(Self { path, gains, feedforward, gravity, nearest: 0, speed_error_integral: 0.0, torque_limits })
+    }
+
+    /// The largest brake torque the bike now gives, N m (it moves with the
+    /// brakes' split: the speed error is not integrated beyond it).
+    pub fn set_brake_limit(&mut self, brake: f64) {
+        self.torque_limits.1 = brake;
     }
 
     pub fn path(&self) -> &Path {
