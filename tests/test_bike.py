@@ -29,8 +29,8 @@ def test_trail_and_wheelbase_follow_the_geometry():
     ch. 1); the paper's variants: a more raked fork turns the steering axis
     about its point on the frame, a longer swingarm moves only the rear
     axle back."""
-    base, fork, arm = (Bike.load(n) for n in SHIPPED[1:])
-    for bike in (base, fork, arm):
+    base, fork, arm, moto3 = (Bike.load(n) for n in SHIPPED[1:])
+    for bike in (base, fork, arm, moto3):
         g = bike.spec.geometry
         rf, e = bike.radii["front"], g.caster_angle
         assert bike.trail == pytest.approx((rf * math.sin(e) - g.fork_offset) / math.cos(e), abs=1e-12)
@@ -41,6 +41,10 @@ def test_trail_and_wheelbase_follow_the_geometry():
         math.sqrt(0.526 ** 2 - drop ** 2) - math.sqrt(0.506 ** 2 - drop ** 2), abs=1e-12)
     assert fork.trail > base.trail and fork.wheelbase > base.wheelbase
     assert base.mass == pytest.approx(110 + 65)  # the paper's 110 kg bike and the assumed rider
+    # On the smaller Moto3-size wheels at the same frame heights: a longer fork, a shorter trail.
+    assert moto3.fork_length == pytest.approx(base.fork_length + (base.radii["front"] - moto3.radii["front"])
+                                              / math.cos(base.spec.geometry.caster_angle), abs=1e-9)
+    assert moto3.trail < base.trail
 
 
 def test_the_upper_body_is_a_part_of_the_rider(tmp_path):
