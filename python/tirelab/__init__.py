@@ -22,7 +22,7 @@ _EXPORTS = {
     "Brush": "brush", "RunSpec": "runs", "Numerics": "runs", "Mechanics": "runs", "run": "runs",
     "ride": "vehicle.rides", "warm": "warmers", "TireState": "warmers",
 }
-_MODULES = ("maneuvers", "errors", "vehicle")
+_MODULES = ("maneuvers", "errors", "vehicle", "study")
 
 __all__ = [*_EXPORTS, *_MODULES]
 __version__ = "0.1.0"
@@ -44,7 +44,7 @@ def __dir__():
 
 
 if TYPE_CHECKING:
-    from . import errors, maneuvers, vehicle
+    from . import errors, maneuvers, study, vehicle
     from .brush import Brush
     from .coupled import TireResult, simulate_tire
     from .magic_formula import MagicFormula

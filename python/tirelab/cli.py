@@ -35,6 +35,9 @@ mechanics_app = typer.Typer(help="Tire mechanics: Magic Formula curves, mechanic
                             no_args_is_help=True)
 app.add_typer(telemetry_app, name="telemetry")
 app.add_typer(mechanics_app, name="mechanics")
+study_app = typer.Typer(help="Setup studies: factors over a base ride, run into a store that resumes.",
+                        no_args_is_help=True)
+app.add_typer(study_app, name="study")
 out = Console(width=None if sys.stdout.isatty() else 120)
 
 
@@ -423,6 +426,44 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
     _print_ride(summaries)
     out.print(f"demo results and figures in {out_dir}/ (slalom_tight/, slalom_wide/, race_stint/: vehicle.csv, "
               "front.csv, rear.csv, ride.png; summary.json)")
+
+
+@study_app.command("run")
+def study_run(study_file: Path = typer.Argument(..., help="STUDY.yaml"),
+              out_dir: Optional[Path] = typer.Option(None, "--out", help="the study's store (default NAME-results/ beside the file)"),
+              workers: Optional[int] = typer.Option(None, help="processes (default: all cores)")):
+    """Ride every case of a study not yet in its store; print the table's key columns."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from .study import Study
+
+    study = Study.load(study_file)
+    folder = out_dir or study.default_folder
+    from .study.store import Store
+
+    before = len(Store(folder).done() & {c.key for c in study.cases})
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                  TimeRemainingColumn(), console=Console(stderr=True), transient=True,
+                  disable=not sys.stderr.isatty()) as bar:
+        task = bar.add_task(f"study {study.name}", total=len(study.cases))
+        table = study.run(folder, workers=workers, progress=lambda done, total: bar.update(task, completed=done))
+    out.print(f"study {study.name}: {len(study.cases)} cases, {len(study.cases) - before} ridden now, "
+              f"{before} already stored; {int(table['crashed'].sum())} crashed; store {folder}/")
+    table.to_csv(Path(folder) / "table.csv", index=False)
+
+
+@study_app.command("status")
+def study_status(study_file: Path = typer.Argument(..., help="STUDY.yaml"),
+                 out_dir: Optional[Path] = typer.Option(None, "--out", help="the study's store")):
+    """How many of a study's cases are stored."""
+    from .study import Study
+    from .study.store import Store
+
+    study = Study.load(study_file)
+    folder = out_dir or study.default_folder
+    done = Store(folder).done() if Path(folder).is_dir() else set()
+    n = sum(c.key in done for c in study.cases)
+    out.print(f"study {study.name}: {n} of {len(study.cases)} cases stored in {folder}/")
 
 
 def _version(value: bool) -> None:

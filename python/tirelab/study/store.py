@@ -1,0 +1,60 @@
+"""The result store of a study: one record per run, keyed by its case's
+hash (resolved ride and tirelab version), that survives a killed study.
+
+    STUDY_DIR/index.sqlite   the runs: key, factor values, metrics (JSON)
+    STUDY_DIR/runs/KEY.parquet   the run's channels (vehicle, front, rear)
+
+A run's channels are written to a temporary file and renamed into place,
+then its row is committed: a run is in the store only when both are, so a
+kill at any point leaves the store as it was or with the run complete.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+from pathlib import Path
+
+import pandas as pd
+
+
+class Store:
+    def __init__(self, folder: str | Path):
+        self.folder = Path(folder)
+        (self.folder / "runs").mkdir(parents=True, exist_ok=True)
+        with self._db() as db:
+            db.execute("CREATE TABLE IF NOT EXISTS runs (key TEXT PRIMARY KEY, study TEXT, tirelab TEXT, "
+                       "values_json TEXT, metrics_json TEXT)")
+
+    def _db(self) -> sqlite3.Connection:
+        return sqlite3.connect(self.folder / "index.sqlite", timeout=30)
+
+    def channels_path(self, key: str) -> Path:
+        return self.folder / "runs" / f"{key}.parquet"
+
+    def done(self) -> set[str]:
+        """The keys of the runs stored whole."""
+        with self._db() as db:
+            keys = {k for (k,) in db.execute("SELECT key FROM runs")}
+        return {k for k in keys if self.channels_path(k).is_file()}
+
+    def put(self, key: str, study: str, version: str, values: dict, metrics: dict, channels: pd.DataFrame) -> None:
+        path = self.channels_path(key)
+        tmp = path.with_name(f".{key}.{os.getpid()}.tmp")
+        channels.to_parquet(tmp)
+        os.replace(tmp, path)
+        with self._db() as db:
+            db.execute("INSERT OR REPLACE INTO runs VALUES (?, ?, ?, ?, ?)",
+                       (key, study, version, json.dumps(values), json.dumps(metrics)))
+
+    def rows(self, keys: list[str] | None = None) -> pd.DataFrame:
+        """One row per stored run: its key, factor values and metrics."""
+        with self._db() as db:
+            got = list(db.execute("SELECT key, values_json, metrics_json FROM runs"))
+        rows = {k: {"key": k, **json.loads(v), **json.loads(m)} for k, v, m in got}
+        order = keys if keys is not None else sorted(rows)
+        return pd.DataFrame([rows[k] for k in order if k in rows])
+
+    def channels(self, key: str) -> pd.DataFrame:
+        return pd.read_parquet(self.channels_path(key))

@@ -1,0 +1,138 @@
+"""Setup studies: a study file expanded into cases, each ridden into a
+store that survives a kill; a study's numbers are the individual rides'
+bit for bit; bad input is a one-line error before any run starts."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+import tirelab
+from tirelab.errors import ParameterError
+from tirelab.study import Store, Study
+from tirelab.vehicle import Bike
+from tirelab.vehicle import maneuvers as mv
+
+STUDY = """\
+name: tiny
+base:
+  bike: pre_moto3
+  maneuver: {kind: straight, length: 30 m, speed: 12 m/s}
+factors:
+  tires.rear.inflation.pressure: [1.7 bar, 2.1 bar]
+  weather.T_track: [25 degC, 45 degC]
+"""
+
+
+def write(tmp_path, text=STUDY, name="study.yaml"):
+    p = tmp_path / name
+    p.write_text(textwrap.dedent(text))
+    return p
+
+
+def test_a_study_is_the_individual_rides_bit_for_bit(tmp_path):
+    """2 x 2 factorial: four cases, stored in the design's order, each the
+    ride `tirelab.ride` gives with the same bike, tire and weather by hand
+    (every channel equal, not close); the factor values are columns, as
+    given and in SI."""
+    study = Study.load(write(tmp_path))
+    assert len(study.cases) == 4 and len({c.key for c in study.cases}) == 4
+    table = study.run(tmp_path / "out", workers=2)
+    assert list(table["key"]) == [c.key for c in study.cases]
+    assert list(table["tires.rear.inflation.pressure"]) == ["1.7 bar", "1.7 bar", "2.1 bar", "2.1 bar"]
+    assert table["weather.T_track[SI]"].tolist() == pytest.approx([298.15, 318.15] * 2)
+    store = Store(tmp_path / "out")
+    for case, (_, row) in zip(study.cases, table.iterrows()):
+        bike = Bike.load("pre_moto3")
+        bike.tires["rear"] = bike.tires["rear"].override({"inflation.pressure": case.values["tires.rear.inflation.pressure"]})
+        r = tirelab.ride(bike, mv.straight(length="30 m", speed="12 m/s"), t_track=case.values["weather.T_track"])
+        stored = store.channels(case.key)
+        for end in ("front", "rear"):
+            ch = getattr(r, end).channels
+            for name in ("T_tread_core", "p_inner_air_gauge", "Fy", "patch_area"):
+                assert np.array_equal(stored[f"{end}.{name}"].to_numpy(), ch[name].to_numpy()), (end, name)
+        assert np.array_equal(stored["speed"].to_numpy(), r.vehicle["speed"].to_numpy())
+        assert row["rear.T_tread_core.final[degC]"] == round(float(r.rear.channels["T_tread_core"].iloc[-1]) - 273.15, 3)
+    # The lower pressure's larger patch runs the rear warmer; the warmer track too.
+    t = table.set_index(["tires.rear.inflation.pressure", "weather.T_track"])["rear.T_tread_core.final[degC]"]
+    assert t["1.7 bar", "25 degC"] > t["2.1 bar", "25 degC"] and t["1.7 bar", "45 degC"] > t["1.7 bar", "25 degC"]
+
+
+def test_a_rerun_rides_only_what_is_missing(tmp_path):
+    """Run, lose one run's record, run again: one ride (counted), the
+    others cache hits; an unchanged study rides nothing."""
+    path = write(tmp_path)
+    study = Study.load(path)
+    study.run(tmp_path / "out", workers=1)
+    store = Store(tmp_path / "out")
+    store.channels_path(study.cases[2].key).unlink()
+    calls = []
+    table = study.run(tmp_path / "out", workers=1, progress=lambda done, total: calls.append(done))
+    assert calls == [3, 4] and len(table) == 4
+    calls.clear()
+    Study.load(path).run(tmp_path / "out", workers=1, progress=lambda done, total: calls.append(done))
+    assert calls == [4]
+
+
+def test_a_killed_study_resumes_with_what_is_missing(tmp_path):
+    """SIGKILL the CLI once a run is stored; the rerun rides only the cases
+    the store does not hold whole (counted from its report)."""
+    path = write(tmp_path)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(out), "--workers", "1"]
+    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    study = Study.load(path)
+    deadline = time.time() + 300
+    while time.time() < deadline and p.poll() is None:
+        if (out / "index.sqlite").exists() and len(Store(out).done()) >= 1:
+            break
+        time.sleep(0.2)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    stored = len(Store(out).done())
+    assert 1 <= stored < 4
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert f"{4 - stored} ridden now, {stored} already stored" in r.stdout
+    assert Store(out).done() == {c.key for c in study.cases}
+
+
+def test_a_crash_is_a_row(tmp_path):
+    """A rider who crashes is a result: the row is flagged, the study goes on."""
+    study = Study.load(write(tmp_path, """\
+        name: slippery
+        base:
+          maneuver: {kind: steady_turn, radius: 30 m, speed: 14 m/s, duration: 6 s}
+        factors:
+          weather.road_grip: [1.0, 0.3]
+        """))
+    table = study.run(tmp_path / "out", workers=1)
+    assert list(table["crashed"]) == [False, True]
+    assert "saturated" in table["crash"].iloc[1]
+
+
+@pytest.mark.parametrize("text, message", [
+    ("name: x\nfactors: {bikes.mass: [1]}\n", "key 'factors.bikes.mass': a factor path starts with one of"),
+    ("name: x\nfactors: {weather.rain: [1]}\n", "key 'factors.weather.rain': unknown weather key 'rain'"),
+    ("name: x\nfactors: {tires.rear.inflation.pressure: []}\n", "key 'factors.tires.rear.inflation.pressure': a non-empty list"),
+    ("name: x\nfactors: {tires.rear.inflation.pressure: [2 kg]}\n", "case tires.rear.inflation.pressure = 2 kg"),
+    ("name: x\nfactors: {tires.rear.inflation.presure: [2 bar]}\n", "inflation.presure"),
+    ("name: x\nfactors: {maneuver.cones: [3]}\nbase: {maneuver: {kind: lap}}\n", "maneuver lap"),
+    ("name: x\nbase: {maneuver: {kind: wheelie}}\n", "key 'base.maneuver.kind': 'wheelie'"),
+    ("name: x\ndesign: {cases: []}\n", "key 'design.cases': a non-empty list"),
+    ("factors: {}\n", "key 'name'"),
+])
+def test_bad_studies_are_one_line_errors_naming_file_and_key(tmp_path, text, message):
+    path = write(tmp_path, text)
+    with pytest.raises(ParameterError) as e:
+        Study.load(path)
+    assert message in str(e.value) and str(path) in str(e.value) and "\n" not in str(e.value), str(e.value)
+    r = subprocess.run([sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o" / "runs").exists() or not any((tmp_path / "o" / "runs").iterdir())
