@@ -14,7 +14,7 @@ import pytest
 
 import tirelab
 from tirelab.errors import ParameterError
-from tirelab.study import Store, Study
+from tirelab.study import Store, Study, metrics
 from tirelab.vehicle import Bike
 from tirelab.vehicle import maneuvers as mv
 
@@ -54,10 +54,12 @@ def test_a_study_is_the_individual_rides_bit_for_bit(tmp_path):
         stored = store.channels(case.key)
         for end in ("front", "rear"):
             ch = getattr(r, end).channels
-            for name in ("T_tread_core", "p_inner_air_gauge", "Fy", "patch_area"):
-                assert np.array_equal(stored[f"{end}.{name}"].to_numpy(), ch[name].to_numpy()), (end, name)
-        assert np.array_equal(stored["speed"].to_numpy(), r.vehicle["speed"].to_numpy())
-        assert row["rear.T_tread_core.final[degC]"] == round(float(r.rear.channels["T_tread_core"].iloc[-1]) - 273.15, 3)
+            for name in ch.columns:
+                assert np.array_equal(stored[f"{end}.{name}"].to_numpy(), ch[name].to_numpy(), equal_nan=True), (end, name)
+        for name in r.vehicle.columns.drop("t", errors="ignore"):
+            assert np.array_equal(stored[name].to_numpy(), r.vehicle[name].to_numpy()), name
+        for name, value in metrics(r).items():
+            assert row[name] == value or (value != value and row[name] != row[name]), name
     # The lower pressure's larger patch runs the rear warmer; the warmer track too.
     t = table.set_index(["tires.rear.inflation.pressure", "weather.T_track"])["rear.T_tread_core.final[degC]"]
     assert t["1.7 bar", "25 degC"] > t["2.1 bar", "25 degC"] and t["1.7 bar", "45 degC"] > t["1.7 bar", "25 degC"]
@@ -93,13 +95,51 @@ def test_a_killed_study_resumes_with_what_is_missing(tmp_path):
             break
         time.sleep(0.2)
     os.killpg(p.pid, signal.SIGKILL)
-    p.wait()
-    stored = len(Store(out).done())
-    assert 1 <= stored < 4
+    _, err = p.communicate()
+    before = {k: Store(out).channels_path(k).stat().st_mtime_ns for k in Store(out).done()}
+    assert 1 <= len(before) < 4, err
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert f"{4 - stored} ridden now, {stored} already stored" in r.stdout
+    assert f"{4 - len(before)} ridden now, {len(before)} already stored" in r.stdout
     assert Store(out).done() == {c.key for c in study.cases}
+    # What was stored before the kill was not ridden again.
+    assert all(Store(out).channels_path(k).stat().st_mtime_ns == t for k, t in before.items())
+
+
+def test_the_key_is_what_the_case_rides(tmp_path, monkeypatch):
+    """The key changes when the bike file changes on disk, even under the
+    same name and factor values; whole bikes are factors; the same study
+    from another folder keys the same (paths are the study file's)."""
+    bike = tmp_path / "mine.yaml"
+    bike.write_text("base: pre_moto3\nname: mine\n")
+    text = """\
+        name: keys
+        base: {bike: mine.yaml, maneuver: {kind: straight, length: 30 m}}
+        factors: {weather.T_air: [20 degC]}
+        """
+    first = Study.load(write(tmp_path, text)).cases[0].key
+    monkeypatch.chdir(tmp_path.parent)
+    assert Study.load(tmp_path / "study.yaml").cases[0].key == first
+    bike.write_text("base: pre_moto3\nname: mine\nrider: {mass: 70 kg}\n")
+    assert Study.load(tmp_path / "study.yaml").cases[0].key != first
+    both = Study.load(write(tmp_path, """\
+        name: bikes
+        factors: {bike: [pre_moto3, pre_moto3_swingarm_526]}
+        """, "bikes.yaml"))
+    assert len({c.key for c in both.cases}) == 2
+
+
+def test_a_run_that_fails_is_a_row_with_its_error(tmp_path):
+    """A worker's exception becomes the row's error (the study goes on);
+    it is not stored, so a rerun tries it again."""
+    from tirelab.study.runner import _worker
+    from tirelab.study.spec import Case
+
+    study = Study.load(write(tmp_path))
+    case = study.cases[0]
+    broken = Case(values=case.values, resolved={**case.resolved, "start": {"kind": "frozen"}}, key=case.key)
+    key, row, ch, error = _worker(study.where, broken)
+    assert key == case.key and row is None and "start.kind = 'frozen'" in error and "\n" not in error
 
 
 def test_a_crash_is_a_row(tmp_path):
@@ -117,7 +157,13 @@ def test_a_crash_is_a_row(tmp_path):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("name: x\nfactors: {bikes.mass: [1]}\n", "key 'factors.bikes.mass': a factor path starts with one of"),
+    ("name: x\nfactors: {bikes.mass: [1]}\n", "key 'factors.bikes.mass': a factor path is one of"),
+    ("name: x\nfactors: {weather.road_grip: [high]}\n", "weather.road_grip = 'high'"),
+    ("name: x\nfactors: {rider.nerve: [1]}\n", "rider.nerve: unknown gain"),
+    ("name: x\nfactors: {maneuver.kind: [speed_profile]}\n", "maneuver.kind = 'speed_profile'"),
+    ("name: x\nfactors: {bike: [meijaard_benchmark]}\n", "a benchmark bike"),
+    ("name: x\nfactors: {weather.T_air: [20 degC, 20 degC]}\n", "ride the same"),
+    ("name: x\nfactors: {weather.T_air: [20 degC]}\ndesign: {cases: [{weather.T_air: 30 degC}]}\n", "leave 'factors' out"),
     ("name: x\nfactors: {weather.rain: [1]}\n", "key 'factors.weather.rain': unknown weather key 'rain'"),
     ("name: x\nfactors: {tires.rear.inflation.pressure: []}\n", "key 'factors.tires.rear.inflation.pressure': a non-empty list"),
     ("name: x\nfactors: {tires.rear.inflation.pressure: [2 kg]}\n", "case tires.rear.inflation.pressure = 2 kg"),
@@ -132,7 +178,12 @@ def test_bad_studies_are_one_line_errors_naming_file_and_key(tmp_path, text, mes
     with pytest.raises(ParameterError) as e:
         Study.load(path)
     assert message in str(e.value) and str(path) in str(e.value) and "\n" not in str(e.value), str(e.value)
+
+
+def test_a_bad_study_stops_the_cli_before_any_run(tmp_path):
+    """Exit status 2, one line on stderr, no traceback, nothing written."""
+    path = write(tmp_path, "name: x\nfactors: {tires.rear.inflation.pressure: [1.9 bar, 2 kg]}\n")
     r = subprocess.run([sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(tmp_path / "o")],
                        capture_output=True, text=True)
-    assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "o" / "runs").exists() or not any((tmp_path / "o" / "runs").iterdir())
+    assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "2 kg" in r.stderr and not (tmp_path / "o").exists()

@@ -432,24 +432,29 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
 def study_run(study_file: Path = typer.Argument(..., help="STUDY.yaml"),
               out_dir: Optional[Path] = typer.Option(None, "--out", help="the study's store (default NAME-results/ beside the file)"),
               workers: Optional[int] = typer.Option(None, help="processes (default: all cores)")):
-    """Ride every case of a study not yet in its store; print the table's key columns."""
+    """Ride every case of a study not yet in its store; write its table (table.csv) and say what was ridden."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from .output import in_place
     from .study import Study
 
     study = Study.load(study_file)
-    folder = out_dir or study.default_folder
-    from .study.store import Store
-
-    before = len(Store(folder).done() & {c.key for c in study.cases})
+    folder = Path(out_dir or study.default_folder)
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                   TimeRemainingColumn(), console=Console(stderr=True), transient=True,
                   disable=not sys.stderr.isatty()) as bar:
         task = bar.add_task(f"study {study.name}", total=len(study.cases))
         table = study.run(folder, workers=workers, progress=lambda done, total: bar.update(task, completed=done))
-    out.print(f"study {study.name}: {len(study.cases)} cases, {len(study.cases) - before} ridden now, "
-              f"{before} already stored; {int(table['crashed'].sum())} crashed; store {folder}/")
-    table.to_csv(Path(folder) / "table.csv", index=False)
+    ridden = table.attrs["ridden"]
+    failed = int((table["error"] != "").sum()) if "error" in table else 0
+    crashed = int(table["crashed"].fillna(False).astype(bool).sum()) if "crashed" in table else 0
+    in_place(folder, lambda tmp: table.to_csv(tmp / "table.csv", index=False))
+    out.print(f"study {study.name}: {len(study.cases)} cases, {ridden} ridden now, "
+              f"{len(study.cases) - ridden - failed} already stored; {crashed} crashed, {failed} failed; "
+              f"table {folder / 'table.csv'}")
+    if failed:
+        for _, row in table[table["error"] != ""].iterrows():
+            print(f"tirelab: case {row['key']}: {row['error']}", file=sys.stderr)
 
 
 @study_app.command("status")
@@ -460,8 +465,8 @@ def study_status(study_file: Path = typer.Argument(..., help="STUDY.yaml"),
     from .study.store import Store
 
     study = Study.load(study_file)
-    folder = out_dir or study.default_folder
-    done = Store(folder).done() if Path(folder).is_dir() else set()
+    folder = Path(out_dir or study.default_folder)
+    done = Store(folder).done() if Store.exists(folder) else set()
     n = sum(c.key in done for c in study.cases)
     out.print(f"study {study.name}: {n} of {len(study.cases)} cases stored in {folder}/")
 

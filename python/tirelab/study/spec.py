@@ -12,18 +12,29 @@ into cases; each case resolves to the ride it runs.
       maneuver.line: [tight, wide]
     design: factorial            # or: {cases: [{maneuver.line: tight}, ...]}
 
-Factor paths start with `bike.` (a key of the bike file), `tires.front.`,
-`tires.rear.` or `tires.both.` (a key of the tire file), `maneuver.` (an
-argument of the maneuver's function), `weather.` (T_air, T_track,
-road_grip), `start.` (kind cold or warmers; temperature, duration, wait) or
-`rider.` (a rider gain). Every case is resolved, and its bike, tires and
-maneuver built, before any run starts: a bad path or value is a one-line
-error naming the study file and the key.
+A factor path is `bike` (a whole bike: shipped name or YAML path, relative
+to the study file), `bike.KEY` (a dotted key of the bike file, e.g.
+`bike.geometry.caster_angle`, `bike.geometry.swingarm_length`),
+`tires.front` or `tires.rear` (a whole tire), `tires.front.KEY`,
+`tires.rear.KEY` or `tires.both.KEY` (a key of the tire file, e.g.
+`tires.rear.inflation.pressure`), `maneuver.ARG` (an argument of the
+maneuver's function, or `maneuver.kind`), `weather.` T_air, T_track or
+road_grip, `start.` kind (cold or warmers), temperature, duration or wait,
+or `rider.GAIN`. Every case is resolved, and its bike, tires and maneuver
+built, before any run starts: a bad path or value is a one-line error
+naming the study file and the key.
+
+A case's key hashes what it rides: the bike's and both tires' parameter
+sets as built (their files' contents, `base:` chains merged, overrides
+applied), the maneuver's path and speeds, the weather, start and rider, and
+the build of tirelab that rides it (its Python sources and compiled core):
+an edited bike file or a new build is not a cache hit.
 """
 
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import itertools
 import json
@@ -38,6 +49,8 @@ from ..errors import ParameterError
 MANEUVERS = ("slalom", "steady_turn", "straight", "lane_change", "lap")
 #: What each root of a factor path changes.
 ROOTS = ("bike", "tires.front", "tires.rear", "tires.both", "maneuver", "weather", "start", "rider")
+#: The roots that are factors on their own (a whole bike or tire).
+LEAVES = ("bike", "tires.front", "tires.rear")
 WEATHER_KEYS = ("T_air", "T_track", "road_grip")
 START_KEYS = ("kind", "temperature", "duration", "wait")
 DEFAULT_BASE = {
@@ -51,24 +64,33 @@ DEFAULT_BASE = {
 
 
 def version() -> str:
-    from importlib.metadata import version as v
+    from .. import __version__
 
-    return v("tirelab")
+    return __version__
+
+
+@functools.cache
+def build_fingerprint() -> str:
+    """A hash of the tirelab that rides: its Python sources and compiled core."""
+    from .. import _core
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted([*root.rglob("*.py"), Path(_core.__file__)]):
+        h.update(path.relative_to(root).as_posix().encode() if path.is_relative_to(root) else path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
 
 
 @dataclass(frozen=True)
 class Case:
     """One run of a study: the factor values that make it, the whole
-    resolved ride (the base with them applied) and its key, a hash of that
-    and the tirelab version."""
+    resolved ride (the base with them applied) and its key (module
+    docstring)."""
 
     values: dict
     resolved: dict
-    key: str = field(init=False)
-
-    def __post_init__(self):
-        text = json.dumps({"tirelab": version(), "ride": self.resolved}, sort_keys=True, separators=(",", ":"))
-        object.__setattr__(self, "key", hashlib.sha256(text.encode()).hexdigest()[:20])
+    key: str
 
 
 @dataclass
@@ -106,7 +128,7 @@ class Study:
         return cls.from_dict(raw, where=str(path))
 
     @classmethod
-    def from_dict(cls, raw, *, where: str = "<study>", validate: bool = True) -> "Study":
+    def from_dict(cls, raw, *, where: str = "<study>") -> "Study":
         if not isinstance(raw, dict):
             raise ParameterError(f"{where}: a study is a mapping (name, base, factors, design)")
         unknown = set(raw) - {"name", "description", "base", "factors", "design"}
@@ -123,60 +145,129 @@ class Study:
             _check_path(path, where, f"factors.{path}")
             if not isinstance(values, list) or not values:
                 raise ParameterError(f"{where}: key 'factors.{path}': a non-empty list of values")
-        values = _design(raw.get("design", "factorial"), factors, where)
+        folder = Path(where).parent if Path(where).suffix else Path(".")
         cases = []
-        for v in values:
+        for v in _design(raw.get("design", "factorial"), factors, where):
+            v = {path: _plain(value, where, path) for path, value in v.items()}
             resolved = copy.deepcopy(base)
             for path, value in v.items():
                 _apply(resolved, path, value)
-            cases.append(Case(values=v, resolved=resolved))
-        if len({c.key for c in cases}) < len(cases):
-            raise ParameterError(f"{where}: key 'design': two cases resolve to the same ride")
-        study = cls(name=name, base=base, factors=factors, cases=cases, where=where,
-                    description=str(raw.get("description", "")), raw=copy.deepcopy(raw))
-        if validate:
-            for case in cases:
-                study.build(case)  # every case's ride is valid before any starts
-        return study
+            _locate(resolved, folder)
+            label = ", ".join(f"{k} = {x}" for k, x in v.items()) or "the base"
+            cases.append(Case(values=v, resolved=resolved, key=_key(resolved, where, label)))
+        keys = [c.key for c in cases]
+        if len(set(keys)) < len(keys):
+            i = next(i for i, k in enumerate(keys) if keys.index(k) < i)
+            raise ParameterError(f"{where}: key 'design': cases {keys.index(keys[i])} and {i} ride the same "
+                                 f"({cases[i].values})")
+        return cls(name=name, base=base, factors=factors, cases=cases, where=where,
+                   description=str(raw.get("description", "")), raw=copy.deepcopy(raw))
 
-    def build(self, case: Case):
-        """The bike (its tires overridden), maneuver and ride keywords of a case."""
-        from ..units import si
-        from ..vehicle import Bike
-        from ..vehicle import maneuvers as mv
-        from ..warmers import warm
 
-        r = case.resolved
-        label = ", ".join(f"{k} = {v}" for k, v in case.values.items()) or "the base"
+def build(resolved: dict, where: str, label: str, *, warmers: bool = True):
+    """The bike (on its tires), maneuver and `ride` keywords of a resolved
+    case. `warmers=False` checks a warmers start's arguments without
+    running the warmers (validation)."""
+    from ..units import si
+    from ..vehicle import Bike
+    from ..vehicle import maneuvers as mv
+    from ..vehicle.rides import GAIN_UNITS
+    from ..warmers import warm
+
+    r = resolved
+    try:
+        bike = Bike.load(r["bike"]["name"])
+        if r["bike"]["changes"]:
+            bike = bike.override(r["bike"]["changes"])
+        if bike.spec.model != "full":
+            raise ParameterError(f"bike {bike.name}: a benchmark bike (knife edges, no rider): ride a full bike")
+        tires = {}
+        for end in ("front", "rear"):
+            tire = bike.tires[end] if r["tires"]["names"].get(end) is None else _tire(r["tires"]["names"][end])
+            changes = {**r["tires"]["both"], **r["tires"][end]}
+            tires[end] = tire.override(changes) if changes else tire
+        bike = bike.with_tires(**tires)
+        m = dict(r["maneuver"])
+        kind = m.pop("kind")
+        if kind not in MANEUVERS:
+            raise ParameterError(f"maneuver.kind = {kind!r}: one of {', '.join(MANEUVERS)}")
         try:
-            bike = Bike.load(r["bike"]["name"])
-            if r["bike"]["changes"]:
-                bike = bike.override(r["bike"]["changes"])
-            for end in ("front", "rear"):
-                changes = {**r["tires"].get("both", {}), **r["tires"].get(end, {})}
-                if changes:
-                    bike.tires[end] = bike.tires[end].override(changes)
-            m = dict(r["maneuver"])
-            kind = m.pop("kind")
             maneuver = getattr(mv, kind)(**m)
-            w = r["weather"]
-            kwargs = {"t_air": w["T_air"], "t_track": w["T_track"], "road_grip": float(w["road_grip"]),
-                      "gains": dict(r["rider"]) or None}
-            s = r["start"]
-            if s["kind"] == "warmers":
-                kwargs["initial_temperature"] = {
-                    end: warm(bike.tires[end], temperature=s.get("temperature", "80 degC"),
-                              duration=s.get("duration", "60 min"), wait=s.get("wait", "0 min"), t_air=w["T_air"])
-                    for end in ("front", "rear")}
-            elif s["kind"] != "cold":
-                raise ParameterError(f"start.kind = {s['kind']!r}: cold or warmers")
-            si(w["T_air"], "K", "weather.T_air", positive=True)
-            si(w["T_track"], "K", "weather.T_track", positive=True)
-        except ParameterError as e:
-            raise ParameterError(f"{self.where}: case {label}: {e}") from None
         except TypeError as e:
-            raise ParameterError(f"{self.where}: case {label}: maneuver {kind}: {e}") from None
-        return bike, maneuver, kwargs
+            raise ParameterError(f"maneuver {kind}: {e}") from None
+        w = r["weather"]
+        grip = w["road_grip"]
+        if isinstance(grip, bool) or not isinstance(grip, (int, float)) or not 0 < grip <= 2:
+            raise ParameterError(f"weather.road_grip = {grip!r}: a factor above 0 and at most 2")
+        for key in ("T_air", "T_track"):
+            si(w[key], "K", f"weather.{key}", positive=True)
+        for key, value in r["rider"].items():
+            if key not in GAIN_UNITS:
+                raise ParameterError(f"rider.{key}: unknown gain ({', '.join(GAIN_UNITS)})")
+            if si(value, GAIN_UNITS[key], f"rider.{key}") < 0:
+                raise ParameterError(f"rider.{key} = {value}: must not be negative")
+        kwargs = {"t_air": w["T_air"], "t_track": w["T_track"], "road_grip": float(grip), "gains": dict(r["rider"]) or None}
+        s = r["start"]
+        if s["kind"] == "warmers":
+            args = {"temperature": s.get("temperature", "80 degC"), "duration": s.get("duration", "60 min"),
+                    "wait": s.get("wait", "0 min")}
+            for key, value in args.items():
+                si(value, "K" if key == "temperature" else "s", f"start.{key}", positive=key != "wait")
+            if warmers:
+                kwargs["initial_temperature"] = {end: warm(bike.tires[end], **args, t_air=w["T_air"])
+                                                 for end in ("front", "rear")}
+        elif s["kind"] != "cold":
+            raise ParameterError(f"start.kind = {s['kind']!r}: cold or warmers")
+    except ParameterError as e:
+        raise ParameterError(f"{where}: case {label}: {e}") from None
+    return bike, maneuver, kwargs
+
+
+def _tire(name: str):
+    from ..tire import Tire
+
+    return Tire.load(name)
+
+
+def _key(resolved: dict, where: str, label: str) -> str:
+    """The case's key (module docstring); builds the case, so that a case
+    that cannot ride is refused here, before any run."""
+    bike, maneuver, _ = build(resolved, where, label, warmers=False)
+    path = hashlib.sha256(b"".join(a.astype("<f8").tobytes() for a in (maneuver.x, maneuver.y, maneuver.speed)))
+    what = {"build": build_fingerprint(), "version": version(), "bike": bike.raw,
+            "tires": {end: bike.tires[end].raw for end in ("front", "rear")}, "path": path.hexdigest(),
+            "ride": {k: resolved[k] for k in ("maneuver", "weather", "start", "rider")}}
+    text = json.dumps(what, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _plain(value, where: str, path: str):
+    """A factor value as a study file would give it: a string, number or bool."""
+    import numpy as np
+
+    if isinstance(value, (str, bool, int, float)):
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    if hasattr(value, "units") and hasattr(value, "magnitude"):  # a pint quantity
+        return f"{value.magnitude!r} {value.units:~}"
+    raise ParameterError(f"{where}: key 'factors.{path}': {value!r}: give a number, a string or a quantity")
+
+
+def _locate(resolved: dict, folder: Path) -> None:
+    """Bike, tire and track paths relative to the study file, as `base:` is to its file."""
+    def located(name):
+        p = Path(name)
+        return str(folder / p) if p.suffix and not p.is_absolute() else name
+
+    resolved["bike"]["name"] = located(resolved["bike"]["name"])
+    for end, name in resolved["tires"]["names"].items():
+        if name is not None:
+            resolved["tires"]["names"][end] = located(name)
+    if "track" in resolved["maneuver"] and isinstance(resolved["maneuver"]["track"], str):
+        resolved["maneuver"]["track"] = located(resolved["maneuver"]["track"])
 
 
 def _merged_base(base, where: str) -> dict:
@@ -205,12 +296,16 @@ def _merged_base(base, where: str) -> dict:
     if not isinstance(tires, dict) or set(tires) - {"front", "rear", "both"}:
         raise ParameterError(f"{where}: key 'base.tires': a mapping of front, rear or both to dotted tire keys")
     out["tires"] = {end: dict(tires.get(end) or {}) for end in ("front", "rear", "both")}
+    out["tires"]["names"] = {"front": None, "rear": None}
     return out
 
 
 def _check_path(path: str, where: str, key: str) -> None:
+    if path in LEAVES:
+        return
     if not isinstance(path, str) or not any(path.startswith(root + ".") and len(path) > len(root) + 1 for root in ROOTS):
-        raise ParameterError(f"{where}: key '{key}': a factor path starts with one of {', '.join(r + '.' for r in ROOTS)}")
+        raise ParameterError(f"{where}: key '{key}': a factor path is one of {', '.join(LEAVES)}, or starts with one "
+                             f"of {', '.join(r + '.' for r in ROOTS)}")
     root, rest = _split(path)
     if root == "weather" and rest not in WEATHER_KEYS:
         raise ParameterError(f"{where}: key '{key}': unknown weather key '{rest}' ({', '.join(WEATHER_KEYS)})")
@@ -226,6 +321,12 @@ def _split(path: str) -> tuple[str, str]:
 
 
 def _apply(resolved: dict, path: str, value) -> None:
+    if path == "bike":
+        resolved["bike"]["name"] = value
+        return
+    if path in ("tires.front", "tires.rear"):
+        resolved["tires"]["names"][path.split(".")[1]] = value
+        return
     root, rest = _split(path)
     if root == "bike":
         resolved["bike"]["changes"][rest] = value
@@ -243,6 +344,9 @@ def _design(design, factors: dict, where: str) -> list[dict]:
         names = list(factors)
         return [dict(zip(names, combo)) for combo in itertools.product(*(factors[n] for n in names))]
     if isinstance(design, dict) and set(design) == {"cases"}:
+        if factors:
+            raise ParameterError(f"{where}: key 'factors': a design of listed cases takes its factor values from "
+                                 f"the cases; leave 'factors' out")
         cases = design["cases"]
         if not isinstance(cases, list) or not cases:
             raise ParameterError(f"{where}: key 'design.cases': a non-empty list of cases (mappings of factor paths)")

@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
+from contextlib import closing, contextmanager
 from pathlib import Path
 
 import pandas as pd
@@ -23,12 +24,21 @@ class Store:
     def __init__(self, folder: str | Path):
         self.folder = Path(folder)
         (self.folder / "runs").mkdir(parents=True, exist_ok=True)
+        for stale in (self.folder / "runs").glob(".*.tmp"):  # a write killed before its rename
+            stale.unlink(missing_ok=True)
         with self._db() as db:
             db.execute("CREATE TABLE IF NOT EXISTS runs (key TEXT PRIMARY KEY, study TEXT, tirelab TEXT, "
                        "values_json TEXT, metrics_json TEXT)")
 
-    def _db(self) -> sqlite3.Connection:
-        return sqlite3.connect(self.folder / "index.sqlite", timeout=30)
+    @contextmanager
+    def _db(self):
+        """A connection, committed on success and closed either way."""
+        with closing(sqlite3.connect(self.folder / "index.sqlite", timeout=30)) as db, db:
+            yield db
+
+    @staticmethod
+    def exists(folder: str | Path) -> bool:
+        return (Path(folder) / "index.sqlite").is_file()
 
     def channels_path(self, key: str) -> Path:
         return self.folder / "runs" / f"{key}.parquet"

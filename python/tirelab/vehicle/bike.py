@@ -356,6 +356,18 @@ class Bike(ParameterSet):
         self.side_view = self._side_view()
         self._check_layout()
 
+    def with_tires(self, **tires: Tire) -> "Bike":
+        """A copy on other tires (`front=`, `rear=`), with what derives from
+        them (wheel radii, side view) derived again and checked."""
+        import copy
+
+        bike = copy.copy(self)
+        bike.tires = {**self.tires, **tires}
+        bike.radii = {end: bike._radius(end) for end in ("front", "rear")}
+        bike.side_view = bike._side_view()
+        bike._check_layout()
+        return bike
+
     def _tire(self, end: str) -> Tire | None:
         name = getattr(self.spec.wheels, end).tire
         if name is None:
