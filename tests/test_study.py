@@ -187,3 +187,45 @@ def test_a_bad_study_stops_the_cli_before_any_run(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert "2 kg" in r.stderr and not (tmp_path / "o").exists()
+
+
+def test_a_latin_hypercube_puts_one_sample_in_each_stratum(tmp_path):
+    """8 samples of two ranges: each range cut into 8 equal strata holds
+    one sample each (the Latin hypercube's defining property), all within
+    the range, in the range's unit; the same seed gives the same cases."""
+    text = """\
+        name: lhs
+        base: {maneuver: {kind: straight, length: 30 m}}
+        factors:
+          tires.rear.inflation.pressure: [1.6 bar, 2.2 bar]
+          weather.road_grip: [0.8, 1.2]
+        design: {latin_hypercube: {samples: 8, seed: 7}}
+        """
+    study = Study.load(write(tmp_path, text))
+    assert len(study.cases) == 8
+    p = np.array([float(c.values["tires.rear.inflation.pressure"].removesuffix(" bar")) for c in study.cases])
+    g = np.array([c.values["weather.road_grip"] for c in study.cases])
+    for x, lo, hi in ((p, 1.6, 2.2), (g, 0.8, 1.2)):
+        assert ((x >= lo) & (x <= hi)).all()
+        assert sorted(np.floor((x - lo) / (hi - lo) * 8).astype(int)) == list(range(8))
+    assert [c.key for c in Study.load(tmp_path / "study.yaml").cases] == [c.key for c in study.cases]
+    with pytest.raises(ParameterError, match="a Latin hypercube takes a range"):
+        Study.load(write(tmp_path, text.replace("[0.8, 1.2]", "[0.8, 1.0, 1.2]")))
+
+
+def test_the_papers_three_tests_ship_as_studies(tmp_path):
+    """Test I (path A against B), II (swingarm 506 against 526 mm) and III
+    (fork angle 19.8 against 24.8 deg) as the paper pairs them; Test I
+    ridden here on a short slalom (3 cones): the tight line brakes and
+    drives more than the wide one (the paper's Table 4 finding)."""
+    pairs = {name: [c.values for c in Study.load(name).cases] for name in Study.names()}
+    assert pairs == {"paper_test_1_lines": [{"maneuver.line": "tight"}, {"maneuver.line": "wide"}],
+                     "paper_test_2_swingarm": [{"bike": "pre_moto3"}, {"bike": "pre_moto3_swingarm_526"}],
+                     "paper_test_3_fork": [{"bike": "pre_moto3"}, {"bike": "pre_moto3_fork_24.8"}]}
+    raw = Study.load("paper_test_1_lines").raw
+    raw["base"]["maneuver"]["cones"] = 3
+    table = Study.from_dict(raw, where=str(tmp_path / "t1.yaml")).run(tmp_path / "out", workers=2)
+    fx = table.set_index("maneuver.line")["rear.mean_abs_Fx[N]"]
+    assert fx["tight"] > fx["wide"]
+    with pytest.raises(ParameterError, match="no such study file .*paper_test_1_lines"):
+        Study.load("paper_test_9")

@@ -10,7 +10,8 @@ into cases; each case resolves to the ride it runs.
     factors:
       bike.geometry.caster_angle: [19.8 deg, 24.8 deg]
       maneuver.line: [tight, wide]
-    design: factorial            # or: {cases: [{maneuver.line: tight}, ...]}
+    design: factorial            # or {cases: [{maneuver.line: tight}, ...]},
+                                 # or {latin_hypercube: {samples: 20, seed: 1}} (factors as ranges)
 
 A factor path is `bike` (a whole bike: shipped name or YAML path, relative
 to the study file), `bike.KEY` (a dotted key of the bike file, e.g.
@@ -118,14 +119,23 @@ class Study:
 
     @classmethod
     def load(cls, path: str | Path) -> "Study":
+        """A study file, or a shipped study by name (`names()`)."""
         path = Path(path)
+        shipped = Path(__file__).resolve().parents[1] / "data" / "studies" / f"{path.name}.yaml"
+        if not path.is_file() and not path.suffix and len(path.parts) == 1 and shipped.is_file():
+            path = shipped
         if not path.is_file():
-            raise ParameterError(f"{path}: no such study file")
+            raise ParameterError(f"{path}: no such study file (shipped: {', '.join(cls.names())})")
         try:
             raw = yaml.safe_load(path.read_text())
         except yaml.YAMLError as e:
             raise ParameterError(f"{path}: not YAML ({str(e).splitlines()[0]})") from None
         return cls.from_dict(raw, where=str(path))
+
+    @staticmethod
+    def names() -> list[str]:
+        """The shipped studies."""
+        return sorted(p.stem for p in (Path(__file__).resolve().parents[1] / "data" / "studies").glob("*.yaml"))
 
     @classmethod
     def from_dict(cls, raw, *, where: str = "<study>") -> "Study":
@@ -260,7 +270,8 @@ def _locate(resolved: dict, folder: Path) -> None:
     """Bike, tire and track paths relative to the study file, as `base:` is to its file."""
     def located(name):
         p = Path(name)
-        return str(folder / p) if p.suffix and not p.is_absolute() else name
+        is_path = p.suffix.lower() in (".yaml", ".yml", ".csv") or len(p.parts) > 1
+        return str(folder / p) if is_path and not p.is_absolute() else name
 
     resolved["bike"]["name"] = located(resolved["bike"]["name"])
     for end, name in resolved["tires"]["names"].items():
@@ -356,4 +367,42 @@ def _design(design, factors: dict, where: str) -> list[dict]:
             for path in case:
                 _check_path(path, where, f"design.cases[{i}].{path}")
         return [dict(c) for c in cases]
-    raise ParameterError(f"{where}: key 'design': 'factorial' or {{cases: [...]}}")
+    if isinstance(design, dict) and set(design) == {"latin_hypercube"}:
+        return _latin_hypercube(design["latin_hypercube"], factors, where)
+    raise ParameterError(f"{where}: key 'design': 'factorial', {{cases: [...]}} or "
+                         f"{{latin_hypercube: {{samples: N, seed: S}}}}")
+
+
+def _latin_hypercube(options, factors: dict, where: str) -> list[dict]:
+    """`samples` cases, each factor's range [low, high] (quantities in one
+    unit, or numbers) cut into as many equal strata with one sample in each
+    (McKay, Beckman and Conover 1979; scipy's `qmc.LatinHypercube`, seeded:
+    the same seed, the same cases)."""
+    from scipy.stats import qmc
+
+    from ..units import ureg
+
+    if not isinstance(options, dict) or set(options) - {"samples", "seed"} or "samples" not in options:
+        raise ParameterError(f"{where}: key 'design.latin_hypercube': {{samples: N, seed: S}}")
+    n, seed = options["samples"], options.get("seed", 0)
+    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
+        raise ParameterError(f"{where}: key 'design.latin_hypercube.samples': {n!r}: 2 or more")
+    if not factors:
+        raise ParameterError(f"{where}: key 'factors': a Latin hypercube needs factors with their ranges")
+    ranges = []
+    for path, values in factors.items():
+        if len(values) != 2:
+            raise ParameterError(f"{where}: key 'factors.{path}': a Latin hypercube takes a range [low, high]")
+        try:
+            low, high = (ureg.Quantity(v) if isinstance(v, str) else ureg.Quantity(float(v)) for v in values)
+            unit = low.units
+            lo, hi = float(low.magnitude), float(high.to(unit).magnitude)
+        except Exception as e:
+            raise ParameterError(f"{where}: key 'factors.{path}': {values}: not a range of quantities in one "
+                                 f"unit ({str(e).splitlines()[0]})") from None
+        if not hi > lo:
+            raise ParameterError(f"{where}: key 'factors.{path}': {values}: the high end must be above the low")
+        ranges.append((path, lo, hi, "" if unit == ureg.dimensionless else f" {unit:~}"))
+    sample = qmc.LatinHypercube(d=len(ranges), seed=seed).random(n)
+    return [{path: (x if not unit else f"{x!r}{unit}")
+             for (path, lo, hi, unit), u in zip(ranges, row) for x in [float(lo + u * (hi - lo))]} for row in sample]
