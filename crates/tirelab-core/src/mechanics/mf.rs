@@ -1342,6 +1342,41 @@ mod tests {
     }
 
     #[test]
+    fn at_zero_load_the_loaded_radius_is_the_free_radius() {
+        // With no load there is no deflection: Rl is the free radius at the
+        // wheel's spin, R_omega = R0 (Q_RE0 + Q_V1 (omega R0 / V0)^2), for MF
+        // 6.1 (closed form) and MF 6.2 (the root of Fz(Rl) = 0 is at R_omega,
+        // an end of its bracket), and rho is MFeval's placeholder 1e-6 m. The
+        // main MFeval test cannot see this row for MF 6.2: it measures Rl and
+        // rho there in MFeval's secant tolerance 1e-6 FNOMIN / Cz, and Cz = 0.
+        // MFeval's row at Fz = 0 (16.6 m/s, kappa 0.1, alpha 0.1): Rl within
+        // 1e-6 (its secant stops 6.4e-9 m short of R_omega for MF 6.2); the
+        // same by hand at other speeds and slips, to round-off (1e-12).
+        for (version, mode) in MFEVAL_CASES {
+            let (mf, t, m) = mfeval_case(version, mode);
+            let p = mf.params().clone();
+            let r0 = p.unloaded_radius;
+            let free_radius = |w: f64| r0 * (p.q_re0 + p.q_v1 * (w * r0 / p.longvl).powi(2));
+            let us = mfeval_inputs(&t);
+            let rows: Vec<usize> = (0..335).filter(|&i| t["Fz_in"][i] == 0.0).collect();
+            assert!(!rows.is_empty());
+            for &i in &rows {
+                let o = mf.evaluate(&us[i], m);
+                let e = (o.rl - t["Rl"][i]).abs() / t["Rl"][i];
+                assert!(e < 1e-6, "MF {version} mode {mode} row {i}: Rl {} vs MFeval {} ({e:.1e})", o.rl, t["Rl"][i]);
+                assert!((o.rho - t["rho"][i]).abs() <= 1e-12 * t["rho"][i], "MF {version} row {i}: rho {}", o.rho);
+            }
+            for (vx, kappa, alpha) in [(5.0, 0.0, 0.0), (16.6, 0.1, 0.1), (30.0, -0.05, 0.02)] {
+                let u = MfInput { kappa, alpha, ..MfInput::at(0.0, vx, 2.6e5) };
+                let o = mf.evaluate(&u, m);
+                let ro = free_radius(o.omega);
+                assert!((o.rl - ro).abs() <= 1e-12 * ro, "MF {version} at {vx} m/s: Rl {} vs R_omega {ro}", o.rl);
+                assert_eq!(o.rho, 1e-6, "MF {version} at {vx} m/s");
+            }
+        }
+    }
+
+    #[test]
     fn relaxation_lags_each_slip_by_its_own_length() {
         // From rest at zero slip, a step to kappa = 0.05, alpha = -0.1 at
         // |Vx| = 10 m/s (backwards), dt = 0.01 s: after n steps of 0.1 m the
