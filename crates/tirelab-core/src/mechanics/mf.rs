@@ -1800,4 +1800,67 @@ mod tests {
         assert_eq!((o.fx, o.fy, o.mz), (o0.fx, o0.fy, o0.mz));
         assert!(o.fx != 0.0 && o.fy != 0.0 && o.fy.is_finite());
     }
+
+    #[test]
+    fn at_zero_trail_and_residual_slip_angles_the_equivalent_slips_are_zero_whatever_kappa() {
+        // alpha_t,eq = atan(sqrt(tan^2(alpha_t) + (Kxk/Kya')^2 kappa^2)) sgn(alpha_t)
+        // (4.E77 as A55 of the MF 6.1 manual, MFeval), and alpha_r,eq the same
+        // with alpha_r (A54): 0 where alpha_t or alpha_r is 0, whatever kappa.
+        // The MF 6.1 sample with the shifts of both zero at zero slip angle
+        // and camber (QHZ1-4 for SHt; PHY1, PHY2, PVY1, PVY2 for SHf = SHy +
+        // SVy/Kya', 4.E38) has both 0 at alpha = 0, gamma = 0; there the
+        // cosine Magic Formula of the trail and cos(atan(Br alpha_r,eq)) of
+        // Mzr are 1: t = Dt cos(alpha') LFZO and Mzr = Dr, by hand from the
+        // file (4.E42 at gamma 0, 4.E47 with sgn(Vx) cos(alpha*) = 1; cos(alpha')
+        // = Vx / (Vc + eps), 4.E6a), at kappa 0, 0.05, -0.1, two loads and
+        // pressures, with and without alpha*; round-off, 1e-12.
+        let mut mf = mfeval_tire("61");
+        {
+            let p = mf.params_mut();
+            (p.qhz1, p.qhz2, p.qhz3, p.qhz4) = (0.0, 0.0, 0.0, 0.0);
+            (p.phy1, p.phy2, p.pvy1, p.pvy2) = (0.0, 0.0, 0.0, 0.0);
+        }
+        let p = mf.params().clone();
+        let (r0, f0, vx) = (p.unloaded_radius, p.fnomin * p.lfzo, 20.0);
+        for mode in [Mode { limits: true, alpha_star: false }, Mode::default()] {
+            for (fz, pressure) in [(4000.0, 2.6e5), (7000.0, 2.2e5)] {
+                let (dfz, dpi) = ((fz - f0) / f0, (pressure - p.nompres) / p.nompres);
+                let dt = (p.qdz1 + p.qdz2 * dfz) * (1.0 - p.ppz1 * dpi) * fz * (r0 / f0) * p.ltr;
+                let trail = dt * (vx / (vx + 1e-6)) * p.lfzo;
+                let dr = fz * r0 * (p.qdz6 + p.qdz7 * dfz) * p.lres * p.lmuy;
+                for kappa in [0.0, 0.05, -0.1] {
+                    let o = mf.evaluate(&MfInput { kappa, ..MfInput::at(fz, vx, pressure) }, mode);
+                    assert!((o.trail - trail).abs() <= 1e-12 * trail.abs(), "Fz {fz} kappa {kappa}: t {} vs {trail}", o.trail);
+                    assert!((o.mzr - dr).abs() <= 1e-12 * dr.abs(), "Fz {fz} kappa {kappa}: Mzr {} vs {dr}", o.mzr);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn above_the_bottoming_load_the_contact_patch_is_that_of_the_bottoming_load() {
+        // a = R0 (Q_RA2 q + Q_RA1 sqrt(q)), b = WIDTH (Q_RB2 q + Q_RB1 q^(1/3)),
+        // q = Fz / (Cz R0), Cz = VERTICAL_STIFFNESS (1 + PFZ1 dpi) (docs/physics.md,
+        // MF 6.1 manual), with Fz limited at bottoming: the load
+        // (R0 - RIM_RADIUS - BOTTOM_OFFST) Cz at which the deflection reaches
+        // the rim less the offset (47 kN for the MF 6.1 sample at 3e5 Pa,
+        // above MFeval's largest load, 2 FZMAX = 36 kN). By hand at half and
+        // just below that load and at 1.5 and 3 times it; round-off, 1e-12.
+        let mf = mfeval_tire("61");
+        let p = mf.params().clone();
+        let (r0, pressure) = (p.unloaded_radius, 3e5);
+        let cz = p.vertical_stiffness * (1.0 + p.pfz1 * (pressure - p.nompres) / p.nompres);
+        let bottoming = (r0 - p.rim_radius - p.bottom_offst) * cz;
+        assert!(bottoming > 2.0 * p.fzmax);
+        let patch = |fz: f64| {
+            let q = fz / (cz * r0);
+            (r0 * (p.q_ra2 * q + p.q_ra1 * q.sqrt()), p.width * (p.q_rb2 * q + p.q_rb1 * q.cbrt()))
+        };
+        for (share, limited) in [(0.5, false), (0.999, false), (1.5, true), (3.0, true)] {
+            let fz = share * bottoming;
+            let o = mf.evaluate(&MfInput { kappa: 0.05, alpha: 0.05, ..MfInput::at(fz, 20.0, pressure) }, Mode::default());
+            let (a, b) = patch(if limited { bottoming } else { fz });
+            assert!((o.a - a).abs() <= 1e-12 * a && (o.b - b).abs() <= 1e-12 * b, "Fz {fz}: a {} vs {a}, b {} vs {b}", o.a, o.b);
+        }
+    }
 }
