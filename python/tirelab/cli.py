@@ -418,8 +418,8 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
     racer = Bike.load("pre_moto3_moto3_tires")
     warm = {end: warmers.warm(racer.tires[end], temperature="80 degC", duration="60 min", wait="2 min")
             for end in ("front", "rear")}
-    result = _ride_with_progress(racer, mv.lap(laps=laps, lateral_acceleration="11 m/s^2", braking="9 m/s^2"),
-                                 initial_temperature=warm, gains={"grip_pace": 0.5})
+    result = _ride_with_progress(racer, mv.lap(laps=laps, **mv.RACE_PACE), initial_temperature=warm,
+                                 gains=mv.RACER_GAINS)
     result.write(out_dir / "race_stint")
     summaries[f"pre_moto3_moto3_tires {laps} lap{'s' if laps > 1 else ''} from warmers"] = result.summary()
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))

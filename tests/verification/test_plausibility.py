@@ -23,8 +23,7 @@ LAPS = 8
 C = 273.15
 BIKE = "pre_moto3_moto3_tires"
 #: A racer's pace (module docstring).
-PACE = dict(lateral_acceleration="11 m/s^2", braking="9 m/s^2")
-GAINS = {"grip_pace": 0.5}
+PACE, GAINS = mv.RACE_PACE, mv.RACER_GAINS
 #: The bike, the lap's limits and the rider's gains: the racer's stint, and for comparison the
 #: 600-class sizes the bike ships on, the default lap, the plan whatever the grip.
 SETUPS = {"racer": (BIKE, PACE, GAINS), "base": ("pre_moto3", {}, {})}

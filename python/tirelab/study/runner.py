@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ParameterError
-from .spec import Case, Study, build, version
+from .spec import Case, Study, build, label, version
 from .store import Store
 
 
@@ -84,7 +84,7 @@ def ride_case(where: str, case: Case):
     """Ride one case: (metrics row, channels)."""
     from ..vehicle import ride
 
-    bike, maneuver, kwargs = build(case.resolved, where, _label(case))
+    bike, maneuver, kwargs = build(case.resolved, where, label(case.values))
     result = ride(bike, maneuver, **kwargs)
     m = case.resolved["maneuver"]
     return metrics(result, m.get("laps", 1) if m["kind"] == "lap" else None), channels(result)
@@ -160,10 +160,6 @@ def table(study: Study, store: Store, errors: dict | None = None) -> pd.DataFram
         elif errors and c.key in errors:
             out.append({"key": c.key, **_values(c), "error": errors[c.key]})
     return pd.DataFrame(out)
-
-
-def _label(case: Case) -> str:
-    return ", ".join(f"{k} = {v}" for k, v in case.values.items()) or "the base"
 
 
 #: A string that gives a quantity: a number, then its unit.

@@ -46,6 +46,8 @@ import yaml
 
 from ..errors import ParameterError
 
+#: The shipped studies.
+SHIPPED = Path(__file__).resolve().parents[1] / "data" / "studies"
 #: The maneuvers a study may ride, by `kind`.
 MANEUVERS = ("slalom", "steady_turn", "straight", "lane_change", "lap")
 #: What each root of a factor path changes.
@@ -102,7 +104,7 @@ class Study:
     cases: list[Case]
     where: str = "<study>"
     description: str = ""
-    #: The study as its file gives it (what the pool's workers rebuild it from).
+    #: The study as its file gives it.
     raw: dict = field(default_factory=dict)
 
     @property
@@ -121,7 +123,7 @@ class Study:
     def load(cls, path: str | Path) -> "Study":
         """A study file, or a shipped study by name (`names()`)."""
         path = Path(path)
-        shipped = Path(__file__).resolve().parents[1] / "data" / "studies" / f"{path.name}.yaml"
+        shipped = SHIPPED / f"{path.name}.yaml"
         if not path.is_file() and not path.suffix and len(path.parts) == 1 and shipped.is_file():
             path = shipped
         if not path.is_file():
@@ -135,7 +137,7 @@ class Study:
     @staticmethod
     def names() -> list[str]:
         """The shipped studies."""
-        return sorted(p.stem for p in (Path(__file__).resolve().parents[1] / "data" / "studies").glob("*.yaml"))
+        return sorted(p.stem for p in SHIPPED.glob("*.yaml"))
 
     @classmethod
     def from_dict(cls, raw, *, where: str = "<study>") -> "Study":
@@ -163,8 +165,7 @@ class Study:
             for path, value in v.items():
                 _apply(resolved, path, value)
             _locate(resolved, folder)
-            label = ", ".join(f"{k} = {x}" for k, x in v.items()) or "the base"
-            cases.append(Case(values=v, resolved=resolved, key=_key(resolved, where, label)))
+            cases.append(Case(values=v, resolved=resolved, key=_key(resolved, where, label(v))))
         keys = [c.key for c in cases]
         if len(set(keys)) < len(keys):
             i = next(i for i, k in enumerate(keys) if keys.index(k) < i)
@@ -172,6 +173,11 @@ class Study:
                                  f"({cases[i].values})")
         return cls(name=name, base=base, factors=factors, cases=cases, where=where,
                    description=str(raw.get("description", "")), raw=copy.deepcopy(raw))
+
+
+def label(values: dict) -> str:
+    """A case's factor values, to name it in messages."""
+    return ", ".join(f"{k} = {x}" for k, x in values.items()) or "the base"
 
 
 def build(resolved: dict, where: str, label: str, *, warmers: bool = True):

@@ -73,7 +73,7 @@ def speed_profile(kappa: np.ndarray, top_speed: float, lateral: float, accelerat
     `braking` (m/s^2): the quasi-steady lap of Lot and Biral (2014, "A
     curvilinear abscissa approach for the lap time optimization of racing
     vehicles") and Cossalter's g-g diagram of a motorcycle ("Motorcycle
-    Dynamics", 2006, section 3.9), so that a rider does not brake or drive
+    Dynamics", 2006), so that a rider does not brake or drive
     hard at full lean. From `start` if given."""
     v = np.minimum(top_speed, np.sqrt(lateral / np.maximum(np.abs(kappa), 1e-9)))
     if start is not None:
@@ -89,6 +89,13 @@ def speed_profile(kappa: np.ndarray, top_speed: float, lateral: float, accelerat
     for i in range(len(v) - 2, -1, -1):
         v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2 * within(i + 1, braking) * ds))
     return v
+
+
+#: A racer's pace on a lap: the limits of the plan for tires in their window
+#: (1.12 g lateral, 0.92 g braking), to ride with the rider's `grip_pace` at
+#: 0.5 (`RACER_GAINS`), slower while the tires are cold.
+RACE_PACE = {"lateral_acceleration": "11 m/s^2", "braking": "9 m/s^2"}
+RACER_GAINS = {"grip_pace": 0.5}
 
 
 #: The paper's two lines through the slalom differ in the radius with which

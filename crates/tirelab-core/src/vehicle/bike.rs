@@ -357,8 +357,7 @@ impl BikeModel {
                 return Err(ConfigError::new(&format!("bike.{key}"), "the tire needs a Magic Formula (its load and rolling radius)"));
             }
         }
-        let brakes = &cfg.brakes;
-        let total_brake = if brakes.front_share > 0.0 { brakes.max_wheel_torque / brakes.front_share } else { brakes.max_wheel_torque };
+        let total_brake = BrakeSplit::new(&cfg.brakes, 0.0, 0.0).largest();
         let rider = Rider::new(cfg.path.clone(), cfg.gains, cfg.speed_feedforward, cfg.gravity, (cfg.drive.max_wheel_torque, total_brake))?;
         let wheel = |c: &WheelConfig, key: &str, tire: TireComponent| -> Result<TiredWheel, ConfigError> {
             let state = WheelState { fz: 0.0, vx: 0.0, slip_ratio: 0.0, slip_angle: 0.0, camber: 0.0, t_air: cfg.t_air, t_track: cfg.t_track };
@@ -479,7 +478,7 @@ impl BikeModel {
         self.ledger.close(s);
         let (sensed, pitch) = self.sensed(s);
         self.pitch = pitch;
-        // The most the brakes give at the split the rider now uses (the speed loop's wind-up limit).
+        // The brakes' split at the loads now, and the most they give there (the speed loop's wind-up limit).
         let split = BrakeSplit::new(&self.cfg.brakes, self.front.state.fz, self.rear.state.fz);
         self.rider.set_brake_limit(split.largest());
         self.commands = self.rider.command(&sensed, dt);
@@ -494,7 +493,6 @@ impl BikeModel {
         let ease = |fz: f64| (fz / LIFT_LOAD).clamp(0.0, 1.0);
         self.drive_torque = u.clamp(0.0, self.cfg.drive.max_wheel_torque) * ease(self.front.state.fz);
         let brake = (-u).max(0.0) * ease(self.rear.state.fz);
-        let split = BrakeSplit::new(&self.cfg.brakes, self.front.state.fz, self.rear.state.fz);
         (self.front.brake, self.rear.brake) = split.torques(brake);
         let mut contacts = [None, None];
         let mut brakes = [(0, 0.0); 2];
