@@ -19,10 +19,19 @@ def tirelab(*args, cwd=None):
 
 
 def test_help_everywhere():
+    """Every command's help (in this process: the commands' start-up is
+    tested through a subprocess by the others)."""
+    from typer.testing import CliRunner
+
+    from tirelab.cli import app
+
+    runner = CliRunner()
+    assert "Usage" in tirelab("--help").stdout
     for cmd in ([], ["thermal"], ["telemetry", "slalom"], ["telemetry", "corner"], ["telemetry", "straight"],
-                ["tires", "list"], ["tires", "show"], ["demo"], ["mechanics", "curves"], ["mechanics", "run"], ["ride"]):
-        r = tirelab(*cmd, "--help")
-        assert r.returncode == 0 and "Usage" in r.stdout, cmd
+                ["tires", "list"], ["tires", "show"], ["demo"], ["mechanics", "curves"], ["mechanics", "run"], ["ride"],
+                ["study", "run"], ["study", "status"], ["study", "report"], ["report"]):
+        r = runner.invoke(app, [*cmd, "--help"])
+        assert r.exit_code == 0 and "Usage" in r.output, (cmd, r.output)
 
 
 def test_tires_list_and_show():

@@ -431,30 +431,66 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
 @study_app.command("run")
 def study_run(study_file: Path = typer.Argument(..., help="STUDY.yaml"),
               out_dir: Optional[Path] = typer.Option(None, "--out", help="the study's store (default NAME-results/ beside the file)"),
-              workers: Optional[int] = typer.Option(None, help="processes (default: all cores)")):
+              workers: Optional[int] = typer.Option(None, help="processes (default: all cores)"),
+              dask: Optional[str] = typer.Option(None, "--dask", help="ride on Dask: 'local' (a LocalCluster of WORKERS "
+                                                  "processes) or a scheduler's address, tcp://HOST:PORT"),
+              report: bool = typer.Option(False, "--report", help="also write the study's report (report.html)")):
     """Ride every case of a study not yet in its store; write its table (table.csv) and say what was ridden."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from .output import in_place
     from .study import Study
 
     study = Study.load(study_file)
     folder = Path(out_dir or study.default_folder)
+    total = len(study.cases) or study.design.options.get("trials", 0)
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                   TimeRemainingColumn(), console=Console(stderr=True), transient=True,
                   disable=not sys.stderr.isatty()) as bar:
-        task = bar.add_task(f"study {study.name}", total=len(study.cases))
-        table = study.run(folder, workers=workers, progress=lambda done, total: bar.update(task, completed=done))
+        task = bar.add_task(f"study {study.name}", total=total)
+        table = study.run(folder, workers=workers, dask=dask,
+                          progress=lambda done, total: bar.update(task, completed=done, total=total))
     ridden = table.attrs["ridden"]
     failed = int((table["error"] != "").sum()) if "error" in table else 0
     crashed = int(table["crashed"].fillna(False).astype(bool).sum()) if "crashed" in table else 0
-    in_place(folder, lambda tmp: table.to_csv(tmp / "table.csv", index=False))
-    out.print(f"study {study.name}: {len(study.cases)} cases, {ridden} ridden now, "
-              f"{len(study.cases) - ridden - failed} already stored; {crashed} crashed, {failed} failed; "
+    out.print(f"study {study.name}: {len(table)} {'trials' if study.design.kind == 'optimize' else 'cases'}, "
+              f"{ridden} ridden now, {len(table) - ridden - failed} already stored; {crashed} crashed, {failed} failed; "
               f"table {folder / 'table.csv'}")
     if failed:
         for _, row in table[table["error"] != ""].iterrows():
             print(f"tirelab: case {row['key']}: {row['error']}", file=sys.stderr)
+    if report:
+        _report(folder)
+
+
+def _report(folder: Path, runs: Optional[str] = None) -> None:
+    from .report import write_report
+
+    page = write_report(folder, runs=runs.split(",") if runs else None)
+    out.print(f"report {page} (and its figures in {page.parent / 'figures'}/)")
+
+
+@study_app.command("report")
+def study_report(study_dir: Path = typer.Argument(..., help="a study's results folder (or its STUDY.yaml)"),
+                 runs: Optional[str] = typer.Option(None, help="the runs whose temperatures to plot: keys, comma-separated "
+                                                    "(default: up to 6 across the table)")):
+    """Write a study's report: report.html (self-contained) and PNG figures."""
+    _report(_study_folder(study_dir), runs)
+
+
+@app.command("report")
+def report_command(study_dir: Path = typer.Argument(..., help="a study's results folder (or its STUDY.yaml)"),
+                   runs: Optional[str] = typer.Option(None, help="keys of the runs whose temperatures to plot")):
+    """Write a study's report (the same as `tirelab study report`)."""
+    _report(_study_folder(study_dir), runs)
+
+
+def _study_folder(path: Path) -> Path:
+    """A results folder, or the default one of a study file."""
+    if path.is_file() and path.suffix.lower() in (".yaml", ".yml"):
+        from .study import Study
+
+        return Study.load(path).default_folder
+    return path
 
 
 @study_app.command("status")

@@ -8,6 +8,9 @@ import pandas as pd
 from .tire import LAYERS
 
 LAYER_CHANNELS = tuple(f"T_{layer}" for layer in LAYERS) + ("T_inner_air",)
+#: The figures of `window_summary`'s "window" (beside the channel's name).
+WINDOW_KEYS = ("lower[degC]", "optimum[degC]", "upper[degC]", "warm_up_time[s]", "time_below[s]", "time_in[s]",
+               "time_above[s]")
 
 
 def window_summary(channels: pd.DataFrame, lower: float, optimum: float, upper: float,

@@ -114,6 +114,9 @@ def read_yaml(path: Path, kind: str) -> dict:
         data = path.read_bytes()
     except OSError as e:
         raise ParameterError(f"{path}: cannot read ({e.strerror or e})") from None
+    cached = _PARSED.get(data)
+    if cached is not None:
+        return copy.deepcopy(cached)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as e:
@@ -140,7 +143,15 @@ def read_yaml(path: Path, kind: str) -> dict:
             loader.dispose()
     if not isinstance(raw, dict):
         raise ParameterError(f"{path}: expected a mapping of keys at the top level")
+    if len(_PARSED) >= 256:  # a long-lived process reading many files: forget the oldest
+        del _PARSED[next(iter(_PARSED))]
+    _PARSED[data] = copy.deepcopy(raw)
     return raw
+
+
+#: The mappings of the files read whole, by their bytes (a study loads the same
+#: bike and tire files for every case; parsing them is the slow part).
+_PARSED: dict[bytes, dict] = {}
 
 
 class ParameterSet:

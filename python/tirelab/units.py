@@ -8,8 +8,21 @@ from functools import lru_cache
 import numpy as np
 import pint
 
-ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
-ureg.define("percent = 0.01 = %")
+
+
+def _registry() -> pint.UnitRegistry:
+    """pint's registry, from its parsed definitions cached on disk when the
+    user's cache folder takes them (0.8 s less at every start: each CLI
+    command, each study worker)."""
+    try:
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except Exception:  # no writable cache folder: parse the definitions
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+
+
+ureg = _registry()
+if "percent" not in ureg:  # newer pints define it (and a cached registry may hold it)
+    ureg.define("percent = 0.01 = %")
 
 _LABEL = re.compile(r"^\s*([^\[\]]+?)\s*\[([^\[\]]*)\]\s*$")
 _DIMENSIONLESS = {"-", "1", ""}
@@ -56,8 +69,17 @@ def quantity_to_si(text, si_unit: str) -> float:
         if dst.dimensionless:
             return float(text)
         raise ValueError(f"'{text}' needs a unit (of {dst.dimensionality}), e.g. '{text} {si_unit}'")
+    return _text_to_si(str(text), si_unit)
+
+
+@lru_cache(maxsize=4096)
+def _text_to_si(text: str, si_unit: str) -> float:
+    """`quantity_to_si` of a string, remembered: parameter files and
+    studies give the same few hundred strings again and again, and pint's
+    parser is the slow part of loading them."""
+    dst = parse_unit(si_unit)
     try:
-        q = ureg.Quantity(str(text))
+        q = ureg.Quantity(text)
     except Exception as e:  # pint raises several exception types on bad text
         raise ValueError(f"cannot read '{text}' as a quantity") from e
     if not isinstance(q, pint.Quantity):

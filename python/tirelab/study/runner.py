@@ -1,17 +1,20 @@
 """Running a study: each case not yet in the store is ridden in a pool of
-processes (all cores by default), its metrics and channels stored as soon
-as it ends; a killed or interrupted study resumes with what is missing.
+processes (all cores by default) or on a Dask cluster, its metrics and
+channels stored as soon as it ends; a killed or interrupted study resumes
+with what is missing. An optimization asks its cases of Optuna batch by
+batch (designs module).
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import math
 import multiprocessing
 import os
 import re
 import signal
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
 import pandas as pd
@@ -80,8 +83,24 @@ def channels(result) -> pd.DataFrame:
     return out
 
 
+def metric_names(laps: bool = False) -> list[str]:
+    """The columns `metrics` gives a ride (those of a lap with `laps`):
+    what an optimization's objectives and constraints may name."""
+    from ..metrics import LAYER_CHANNELS, WINDOW_KEYS
+
+    names = ["crashed", "crash", "duration[s]", "mean_speed[m/s]", "max_abs_roll[deg]"]
+    names += ["lap_time[s]"] if laps else []
+    names += ["energy_residual[-]"]
+    for end in ("front", "rear"):
+        names += [f"{end}.window.{k}" for k in WINDOW_KEYS]
+        names += [f"{end}.{layer}.{stat}" for layer in LAYER_CHANNELS for stat in ("peak[degC]", "mean[degC]", "final[degC]")]
+        names += [f"{end}.{k}" for k in ("pressure_gain[bar]", "mean_grip[-]", "mean_abs_Fx[N]", "mean_abs_Fy[N]")]
+    return names
+
+
 def ride_case(where: str, case: Case):
-    """Ride one case: (metrics row, channels)."""
+    """Ride one case: (metrics row, channels). What `run` does with each
+    case unless it is given another function of the same form."""
     from ..vehicle import ride
 
     bike, maneuver, kwargs = build(case.resolved, where, label(case.values))
@@ -95,57 +114,219 @@ def _quiet():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _worker(where: str, case: Case):
+def _worker(ride, where: str, case: Case):
     try:
-        return case.key, *ride_case(where, case), None
+        return case.key, *ride(where, case), None
     except Exception as e:  # a run that fails is a row with its error, not a failed study
         return case.key, None, None, f"{type(e).__name__}: {e}".splitlines()[0]
 
 
-def run(study: Study, folder, *, workers: int | None = None, progress=None) -> pd.DataFrame:
+class Riders:
+    """Where the cases are ridden: a pool of processes on this machine
+    (`dask=None`), or Dask distributed: `"local"` starts a LocalCluster of
+    `workers` processes on loopback, `"tcp://host:port"` joins a running
+    scheduler. `ridden(cases)` yields each case's (key, row, channels,
+    error) as it ends. Leaving the block by an exception (Ctrl-C) stops
+    every run at once."""
+
+    def __init__(self, workers: int | None = None, dask: str | None = None, ride=None):
+        if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+            raise ParameterError(f"workers = {workers!r}: 1 or more")
+        if dask is not None and dask != "local" and not re.match(r"^(tcp|tls|inproc|ucx)://\S+$", dask):
+            raise ParameterError(f"--dask {dask!r}: 'local' or a scheduler's address, tcp://HOST:PORT")
+        self.workers, self.dask, self.ride = workers or os.cpu_count() or 1, dask, ride or ride_case
+        self._pool = self._client = self._cluster = None
+
+    def __enter__(self):
+        if self.dask is None:
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=_quiet)
+            return self
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise ParameterError("--dask: the distributed package is not installed (pip install 'dask[distributed]')") from None
+        try:
+            if self.dask == "local":
+                self._cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
+                                             host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+                self._client = Client(self._cluster)
+            else:
+                self._client = Client(self.dask, timeout="10s")
+        except OSError as e:
+            self.__exit__(None, None, None)
+            raise ParameterError(f"--dask {self.dask}: cannot reach the scheduler ({str(e).splitlines()[0]})") from None
+        return self
+
+    def __exit__(self, kind, value, tb):
+        if self._pool is not None:
+            if kind is not None:  # stop at once: what finished is stored, the rest is ridden again on a rerun
+                for p in list(getattr(self._pool, "_processes", {}).values()):
+                    p.terminate()
+            self._pool.shutdown(wait=kind is None, cancel_futures=True)
+        if self._client is not None:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+        return False
+
+    def ridden(self, where: str, cases: list[Case]):
+        if self._pool is not None:
+            futures = [self._pool.submit(_worker, self.ride, where, c) for c in cases]
+            for fut in as_completed(futures):
+                yield fut.result()
+            return
+        from distributed import as_completed as dask_completed
+
+        futures = [self._client.submit(_worker, self.ride, where, c, pure=False) for c in cases]
+        try:
+            for fut in dask_completed(futures):
+                yield fut.result()
+        finally:
+            self._client.cancel(futures)
+
+
+def run(study: Study, folder, *, workers: int | None = None, dask: str | None = None, progress=None,
+        ride=None) -> pd.DataFrame:
     """Ride every case of `study` not yet in the store at `folder` and
     return the study's table, one row per case in the design's order (its
-    `attrs["ridden"]`: how many were ridden now). A run that fails is a row
-    with its `error` (not stored: a rerun tries it again). `progress(done,
-    total)` after each run. Ctrl-C stops the pool at once; what finished
-    stays stored, and a rerun resumes."""
-    if workers is not None and workers < 1:
-        raise ParameterError(f"workers = {workers}: 1 or more")
+    `attrs["ridden"]`: how many were ridden now); write it to the folder's
+    `table.csv`, and the study to its `study.json`. A run that fails is a
+    row with its `error` (not stored: a rerun tries it again). `progress(done,
+    total)` after each run. Ctrl-C stops every run at once; what finished
+    stays stored, and a rerun resumes. Where the cases ride: `Riders`.
+    `ride(where, case) -> (metrics row, channels frame)` rides a case
+    (`ride_case` unless given; a module-level function, to reach the
+    processes)."""
+    riders = Riders(workers, dask, ride)
     store = Store(folder)
+    store.write_json("study.json", describe(study))
+    with riders:
+        if study.design.kind == "optimize":
+            out = optimize(study, store, riders, progress)
+        else:
+            out = _run_cases(study, store, riders, progress)
+    store.write_table(out)
+    return out
+
+
+def _run_cases(study: Study, store: Store, riders: Riders, progress) -> pd.DataFrame:
     done = store.done()
     todo = [c for c in study.cases if c.key not in done]
     total, finished = len(study.cases), len(study.cases) - len(todo)
     errors: dict[str, str] = {}
-    ridden = 0
+    by_key = {c.key: c for c in todo}
     if progress:
         progress(finished, total)
-    if todo:
-        n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
-        pool = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"), initializer=_quiet)
-        by_key = {c.key: c for c in todo}
-        try:
-            pending = {pool.submit(_worker, study.where, c) for c in todo}
-            while pending:
-                finished_now, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in finished_now:
-                    key, row, ch, error = fut.result()
-                    if error is None:
-                        store.put(key, study.name, version(), _values(by_key[key]), row, ch)
-                        ridden += 1
-                    else:
-                        errors[key] = error
-                    finished += 1
-                    if progress:
-                        progress(finished, total)
-        except BaseException:
-            for p in list(getattr(pool, "_processes", {}).values()):
-                p.terminate()
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
-        pool.shutdown()
+    for key, row, ch, error in riders.ridden(study.where, todo):
+        if error is None:
+            store.put(key, study.name, version(), _values(by_key[key]), row, ch)
+        else:
+            errors[key] = error
+        finished += 1
+        if progress:
+            progress(finished, total)
     out = table(study, store, errors)
+    out.attrs["ridden"] = len(todo) - len(errors)
+    return out
+
+
+def optimize(study: Study, store: Store, riders: Riders, progress) -> pd.DataFrame:
+    """An optimization (designs module): batches of trials asked of Optuna's
+    sampler, each ridden (or found stored) and told back in the order
+    asked; the table has a row per trial, its number, whether it meets the
+    constraints and whether it is on the Pareto front of the feasible
+    trials (the best, for one objective). A trial whose ride crashed or
+    failed is told as failed: the sampler learns nothing from it."""
+    import optuna
+
+    from .spec import case as make_case
+
+    d = study.design
+    o = d.options
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    names = list(d.objectives)
+    kind = "tpe" if o["sampler"] == "auto" else o["sampler"]
+    sampler = {"tpe": lambda: optuna.samplers.TPESampler(seed=o["seed"]),
+               "nsga2": lambda: optuna.samplers.NSGAIISampler(seed=o["seed"], population_size=max(4, o["batch"])),
+               "random": lambda: optuna.samplers.RandomSampler(seed=o["seed"])}[kind]()
+    ostudy = optuna.create_study(directions=[d.objectives[n] for n in names], sampler=sampler)
+    total, asked, ridden = o["trials"], 0, 0
+    rows: list[dict] = []
+    if progress:
+        progress(0, total)
+    while asked < total:
+        trials = [ostudy.ask() for _ in range(min(o["batch"], total - asked))]
+        cases = [make_case(study.base, _suggest(t, d), study.where) for t in trials]
+        done = store.done()
+        todo = list({c.key: c for c in cases if c.key not in done}.values())
+        errors = {}
+        for key, row, ch, error in riders.ridden(study.where, todo):
+            if error is None:
+                store.put(key, study.name, version(), _values(next(c for c in todo if c.key == key)), row, ch)
+                ridden += 1
+            else:
+                errors[key] = error
+        stored = {r["key"]: r for r in store.rows([c.key for c in cases]).to_dict("records")}
+        for t, c in zip(trials, cases):
+            row = {"trial": t.number, **(stored.get(c.key) or {"key": c.key, **_values(c)}),
+                   "error": errors.get(c.key, "")}
+            values = [row.get(n, math.nan) for n in names]
+            ok = not row["error"] and not row.get("crashed") and all(_finite(x) for x in values)
+            if ok:
+                violations = [(row[m] - v if op == "<=" else v - row[m]) for m, op, v in d.constraints]
+                for i, x in enumerate(violations):  # feasible where <= 0, as Optuna's samplers read them
+                    t.set_constraint(f"c{i}", x)
+                ostudy.tell(t, values)
+                row["feasible"] = all(x <= 0 for x in violations)
+            else:
+                ostudy.tell(t, state=optuna.trial.TrialState.FAIL)
+                row["feasible"] = False
+            rows.append(row)
+        asked += len(trials)
+        if progress:
+            progress(asked, total)
+    out = pd.DataFrame(rows)
+    out["pareto"] = _pareto(out, d.objectives)
     out.attrs["ridden"] = ridden
     return out
+
+
+def _suggest(trial, d) -> dict:
+    """A trial's factor values: a float in each range, one of each factor's choices."""
+    values = {r.path: r.value(trial.suggest_float(r.path, r.low, r.high)) for r in d.ranges}
+    values.update({path: trial.suggest_categorical(path, choices) for path, choices in d.choices.items()})
+    return values
+
+
+def _finite(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _pareto(rows: pd.DataFrame, objectives: dict) -> list[bool]:
+    """Which feasible rows no other feasible row dominates (at least as
+    good in every objective, better in one)."""
+    if rows.empty:
+        return []
+    sign = np.array([1.0 if d == "minimize" else -1.0 for d in objectives.values()])
+    feasible = rows["feasible"].to_numpy(bool)
+    f = np.where(feasible[:, None], rows[list(objectives)].to_numpy(float) * sign, np.inf) if feasible.any() \
+        else np.full((len(rows), len(objectives)), np.inf)
+    out = []
+    for i in range(len(rows)):
+        if not feasible[i]:
+            out.append(False)
+            continue
+        dominated = ((f <= f[i]).all(axis=1) & (f < f[i]).any(axis=1)).any()
+        out.append(not bool(dominated))
+    return out
+
+
+def describe(study: Study) -> dict:
+    """What a study's folder records of it (the report reads it)."""
+    return {"name": study.name, "description": study.description, "file": study.where,
+            "factors": list(study.factors) or sorted({p for c in study.cases for p in c.values}),
+            "design": study.design.describe(), "keys": [c.key for c in study.cases], "tirelab": version()}
 
 
 def table(study: Study, store: Store, errors: dict | None = None) -> pd.DataFrame:

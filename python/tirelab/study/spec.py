@@ -37,7 +37,6 @@ from __future__ import annotations
 import copy
 import functools
 import hashlib
-import itertools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +44,7 @@ from pathlib import Path
 import yaml
 
 from ..errors import ParameterError
+from . import designs
 
 #: The shipped studies.
 SHIPPED = Path(__file__).resolve().parents[1] / "data" / "studies"
@@ -102,6 +102,7 @@ class Study:
     base: dict
     factors: dict[str, list]
     cases: list[Case]
+    design: designs.Design
     where: str = "<study>"
     description: str = ""
     #: The study as its file gives it.
@@ -113,11 +114,20 @@ class Study:
         where = Path(self.where)
         return (where.parent if where.suffix else Path(".")) / f"{self.name}-results"
 
-    def run(self, folder: str | Path | None = None, *, workers: int | None = None, progress=None):
+    def run(self, folder: str | Path | None = None, *, workers: int | None = None, dask: str | None = None,
+            progress=None, ride=None):
         """Ride every case not yet stored (`runner.run`); the study's table."""
         from .runner import run
 
-        return run(self, self.default_folder if folder is None else folder, workers=workers, progress=progress)
+        return run(self, self.default_folder if folder is None else folder, workers=workers, dask=dask,
+                   progress=progress, ride=ride)
+
+    def sobol_indices(self, table, metric: str):
+        """The Sobol indices of `metric` (a column of the table of this
+        Sobol design), `sensitivity.sobol_indices`."""
+        from .sensitivity import sobol_indices
+
+        return sobol_indices(self.design, table, metric)
 
     @classmethod
     def load(cls, path: str | Path) -> "Study":
@@ -157,22 +167,55 @@ class Study:
             _check_path(path, where, f"factors.{path}")
             if not isinstance(values, list) or not values:
                 raise ParameterError(f"{where}: key 'factors.{path}': a non-empty list of values")
-        folder = Path(where).parent if Path(where).suffix else Path(".")
-        cases = []
-        for v in _design(raw.get("design", "factorial"), factors, where):
-            v = {path: _plain(value, where, path) for path, value in v.items()}
-            resolved = copy.deepcopy(base)
-            for path, value in v.items():
-                _apply(resolved, path, value)
-            _locate(resolved, folder)
-            cases.append(Case(values=v, resolved=resolved, key=_key(resolved, where, label(v))))
+        the_design = designs.design(raw.get("design", "factorial"), factors, where,
+                                    lambda path, key: _check_path(path, where, key),
+                                    lambda name, key: _check_metric(name, where, key, base))
+        memo: dict = {}
+        cases = [case(base, v, where, memo) for v in the_design.values]
+        if the_design.kind == "optimize":  # no cases yet: every range's ends and every choice checked now
+            for v in _corners(the_design):
+                case(base, v, where, memo)
         keys = [c.key for c in cases]
         if len(set(keys)) < len(keys):
             i = next(i for i, k in enumerate(keys) if keys.index(k) < i)
             raise ParameterError(f"{where}: key 'design': cases {keys.index(keys[i])} and {i} ride the same "
                                  f"({cases[i].values})")
-        return cls(name=name, base=base, factors=factors, cases=cases, where=where,
+        return cls(name=name, base=base, factors=factors, cases=cases, design=the_design, where=where,
                    description=str(raw.get("description", "")), raw=copy.deepcopy(raw))
+
+
+def case(base: dict, values: dict, where: str, memo: dict | None = None) -> Case:
+    """The case of `values` (factor path: value) over the resolved `base`
+    of the study file at `where`: resolved, built (a case that cannot ride
+    is refused here) and keyed."""
+    v = {path: _plain(value, where, path) for path, value in values.items()}
+    resolved = copy.deepcopy(base)
+    for path, value in v.items():
+        _apply(resolved, path, value)
+    _locate(resolved, Path(where).parent if Path(where).suffix else Path("."))
+    return Case(values=v, resolved=resolved, key=_key(resolved, where, label(v), {} if memo is None else memo))
+
+
+def _corners(d: designs.Design) -> list[dict]:
+    """An optimization's space one factor at a time: each range's ends and
+    each choice, the other factors at their first."""
+    first = {**{r.path: r.value(r.low) for r in d.ranges}, **{p: c[0] for p, c in d.choices.items()}}
+    out = [first]
+    for r in d.ranges:
+        out.append({**first, r.path: r.value(r.high)})
+    for path, choices in d.choices.items():
+        out += [{**first, path: c} for c in choices[1:]]
+    return out
+
+
+def _check_metric(name, where: str, key: str, base: dict) -> None:
+    from .runner import metric_names
+
+    names = metric_names(laps=base["maneuver"]["kind"] == "lap")
+    if name not in names:
+        close = [n for n in names if str(name).split("[")[0] in n][:3]
+        hint = f" (did you mean {', '.join(close)}?)" if close else " (the columns of a study's table: tirelab.study.runner.metric_names())"
+        raise ParameterError(f"{where}: key '{key}': {name!r} is no metric{hint}")
 
 
 def label(values: dict) -> str:
@@ -184,11 +227,8 @@ def build(resolved: dict, where: str, label: str, *, warmers: bool = True):
     """The bike (on its tires), maneuver and `ride` keywords of a resolved
     case. `warmers=False` checks a warmers start's arguments without
     running the warmers (validation)."""
-    from ..units import si
     from ..vehicle import Bike
     from ..vehicle import maneuvers as mv
-    from ..vehicle.rides import GAIN_UNITS
-    from ..warmers import warm
 
     r = resolved
     try:
@@ -211,6 +251,21 @@ def build(resolved: dict, where: str, label: str, *, warmers: bool = True):
             maneuver = getattr(mv, kind)(**m)
         except TypeError as e:
             raise ParameterError(f"maneuver {kind}: {e}") from None
+    except ParameterError as e:
+        raise ParameterError(f"{where}: case {label}: {e}") from None
+    return bike, maneuver, build_ride_options(r, where, label, bike if warmers else None)
+
+
+def build_ride_options(resolved: dict, where: str, label: str, bike=None) -> dict:
+    """The `ride` keywords of a resolved case's weather, rider and start;
+    with its `bike`, a warmers start's tire temperatures (without, its
+    arguments only checked)."""
+    from ..units import si
+    from ..vehicle.rides import GAIN_UNITS
+    from ..warmers import warm
+
+    r = resolved
+    try:
         w = r["weather"]
         grip = w["road_grip"]
         if isinstance(grip, bool) or not isinstance(grip, (int, float)) or not 0 < grip <= 2:
@@ -229,14 +284,14 @@ def build(resolved: dict, where: str, label: str, *, warmers: bool = True):
                     "wait": s.get("wait", "0 min")}
             for key, value in args.items():
                 si(value, "K" if key == "temperature" else "s", f"start.{key}", positive=key != "wait")
-            if warmers:
+            if bike is not None:
                 kwargs["initial_temperature"] = {end: warm(bike.tires[end], **args, t_air=w["T_air"])
                                                  for end in ("front", "rear")}
         elif s["kind"] != "cold":
             raise ParameterError(f"start.kind = {s['kind']!r}: cold or warmers")
     except ParameterError as e:
         raise ParameterError(f"{where}: case {label}: {e}") from None
-    return bike, maneuver, kwargs
+    return kwargs
 
 
 def _tire(name: str):
@@ -245,14 +300,21 @@ def _tire(name: str):
     return Tire.load(name)
 
 
-def _key(resolved: dict, where: str, label: str) -> str:
+def _key(resolved: dict, where: str, label: str, memo: dict) -> str:
     """The case's key (module docstring); builds the case, so that a case
-    that cannot ride is refused here, before any run."""
-    bike, maneuver, _ = build(resolved, where, label, warmers=False)
-    path = hashlib.sha256(b"".join(a.astype("<f8").tobytes() for a in (maneuver.x, maneuver.y, maneuver.speed)))
-    what = {"build": build_fingerprint(), "version": version(), "bike": bike.raw,
-            "tires": {end: bike.tires[end].raw for end in ("front", "rear")}, "path": path.hexdigest(),
-            "ride": {k: resolved[k] for k in ("maneuver", "weather", "start", "rider")}}
+    that cannot ride is refused here, before any run. `memo` keeps what
+    the study's cases share (most ride one bike on one path), by the part
+    of the resolved case that makes it."""
+    ride = {k: resolved[k] for k in ("maneuver", "weather", "start", "rider")}
+    what = json.dumps([resolved["bike"], resolved["tires"], resolved["maneuver"]], sort_keys=True, default=str)
+    if what not in memo:
+        bike, maneuver, _ = build(resolved, where, label, warmers=False)
+        path = hashlib.sha256(b"".join(a.astype("<f8").tobytes() for a in (maneuver.x, maneuver.y, maneuver.speed)))
+        memo[what] = {"bike": bike.raw, "tires": {end: bike.tires[end].raw for end in ("front", "rear")},
+                      "path": path.hexdigest()}
+    else:  # the weather, start and rider checked as for a case built whole
+        build_ride_options(resolved, where, label)
+    what = {"build": build_fingerprint(), "version": version(), **memo[what], "ride": ride}
     text = json.dumps(what, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -351,64 +413,3 @@ def _apply(resolved: dict, path: str, value) -> None:
         resolved["tires"][root.split(".")[1]][rest] = value
     else:
         resolved[root][rest] = value
-
-
-def _design(design, factors: dict, where: str) -> list[dict]:
-    """The factor values of every case."""
-    if design == "factorial":
-        if not factors:
-            return [{}]
-        names = list(factors)
-        return [dict(zip(names, combo)) for combo in itertools.product(*(factors[n] for n in names))]
-    if isinstance(design, dict) and set(design) == {"cases"}:
-        if factors:
-            raise ParameterError(f"{where}: key 'factors': a design of listed cases takes its factor values from "
-                                 f"the cases; leave 'factors' out")
-        cases = design["cases"]
-        if not isinstance(cases, list) or not cases:
-            raise ParameterError(f"{where}: key 'design.cases': a non-empty list of cases (mappings of factor paths)")
-        for i, case in enumerate(cases):
-            if not isinstance(case, dict):
-                raise ParameterError(f"{where}: key 'design.cases[{i}]': a mapping of factor paths to values")
-            for path in case:
-                _check_path(path, where, f"design.cases[{i}].{path}")
-        return [dict(c) for c in cases]
-    if isinstance(design, dict) and set(design) == {"latin_hypercube"}:
-        return _latin_hypercube(design["latin_hypercube"], factors, where)
-    raise ParameterError(f"{where}: key 'design': 'factorial', {{cases: [...]}} or "
-                         f"{{latin_hypercube: {{samples: N, seed: S}}}}")
-
-
-def _latin_hypercube(options, factors: dict, where: str) -> list[dict]:
-    """`samples` cases, each factor's range [low, high] (quantities in one
-    unit, or numbers) cut into as many equal strata with one sample in each
-    (McKay, Beckman and Conover 1979; scipy's `qmc.LatinHypercube`, seeded:
-    the same seed, the same cases)."""
-    from scipy.stats import qmc
-
-    from ..units import ureg
-
-    if not isinstance(options, dict) or set(options) - {"samples", "seed"} or "samples" not in options:
-        raise ParameterError(f"{where}: key 'design.latin_hypercube': {{samples: N, seed: S}}")
-    n, seed = options["samples"], options.get("seed", 0)
-    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
-        raise ParameterError(f"{where}: key 'design.latin_hypercube.samples': {n!r}: 2 or more")
-    if not factors:
-        raise ParameterError(f"{where}: key 'factors': a Latin hypercube needs factors with their ranges")
-    ranges = []
-    for path, values in factors.items():
-        if len(values) != 2:
-            raise ParameterError(f"{where}: key 'factors.{path}': a Latin hypercube takes a range [low, high]")
-        try:
-            low, high = (ureg.Quantity(v) if isinstance(v, str) else ureg.Quantity(float(v)) for v in values)
-            unit = low.units
-            lo, hi = float(low.magnitude), float(high.to(unit).magnitude)
-        except Exception as e:
-            raise ParameterError(f"{where}: key 'factors.{path}': {values}: not a range of quantities in one "
-                                 f"unit ({str(e).splitlines()[0]})") from None
-        if not hi > lo:
-            raise ParameterError(f"{where}: key 'factors.{path}': {values}: the high end must be above the low")
-        ranges.append((path, lo, hi, "" if unit == ureg.dimensionless else f" {unit:~}"))
-    sample = qmc.LatinHypercube(d=len(ranges), seed=seed).random(n)
-    return [{path: (x if not unit else f"{x!r}{unit}")
-             for (path, lo, hi, unit), u in zip(ranges, row) for x in [float(lo + u * (hi - lo))]} for row in sample]

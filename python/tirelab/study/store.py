@@ -3,6 +3,8 @@ hash (resolved ride and tirelab version), that survives a killed study.
 
     STUDY_DIR/index.sqlite   the runs: key, factor values, metrics (JSON)
     STUDY_DIR/runs/KEY.parquet   the run's channels (vehicle, front, rear)
+    STUDY_DIR/study.json     the study: its file, factors, design, cases' keys
+    STUDY_DIR/table.csv      its table as the last run left it
 
 A run's channels are written to a temporary file and renamed into place,
 then its row is committed: a run is in the store only when both are, so a
@@ -24,7 +26,7 @@ class Store:
     def __init__(self, folder: str | Path):
         self.folder = Path(folder)
         (self.folder / "runs").mkdir(parents=True, exist_ok=True)
-        for stale in (self.folder / "runs").glob(".*.tmp"):  # a write killed before its rename
+        for stale in [*(self.folder / "runs").glob(".*.tmp"), *self.folder.glob(".*.tmp")]:  # killed before its rename
             stale.unlink(missing_ok=True)
         with self._db() as db:
             db.execute("CREATE TABLE IF NOT EXISTS runs (key TEXT PRIMARY KEY, study TEXT, tirelab TEXT, "
@@ -58,6 +60,18 @@ class Store:
             db.execute("INSERT OR REPLACE INTO runs VALUES (?, ?, ?, ?, ?)",
                        (key, study, version, json.dumps(values), json.dumps(metrics)))
 
+    def write_json(self, name: str, data) -> None:
+        """A file of the folder (the study's description), whole or not at all."""
+        tmp = self.folder / f".{name}.{os.getpid()}.tmp"
+        tmp.write_text(json.dumps(data, indent=1, default=str))
+        os.replace(tmp, self.folder / name)
+
+    def write_table(self, table: pd.DataFrame) -> None:
+        """The study's table, `table.csv`, whole or not at all."""
+        tmp = self.folder / f".table.csv.{os.getpid()}.tmp"
+        table.to_csv(tmp, index=False)
+        os.replace(tmp, self.folder / "table.csv")
+
     def rows(self, keys: list[str] | None = None) -> pd.DataFrame:
         """One row per stored run: its key, factor values and metrics."""
         with self._db() as db:
@@ -65,6 +79,11 @@ class Store:
         rows = {k: {"key": k, **json.loads(v), **json.loads(m)} for k, v, m in got}
         order = keys if keys is not None else sorted(rows)
         return pd.DataFrame([rows[k] for k in order if k in rows])
+
+    def values(self) -> dict[str, dict]:
+        """Each stored run's factor values and resolved ride, by key."""
+        with self._db() as db:
+            return {k: json.loads(v) for k, v in db.execute("SELECT key, values_json FROM runs")}
 
     def channels(self, key: str) -> pd.DataFrame:
         return pd.read_parquet(self.channels_path(key))
