@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/thermal_bench.py
 	cd benchmarks && ../$(PY) mechanics_bench.py
 	$(PY) benchmarks/ride_bench.py
+	$(PY) benchmarks/study_bench.py 40
 
 clean:
 	rm -rf $(VENV) target demo-out

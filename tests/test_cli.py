@@ -144,9 +144,15 @@ def test_a_killed_write_is_cleaned_by_the_next(tmp_path, slalom_5s):
 
 def test_demo(tmp_path):
     """The demo rides the Pre-Moto3 through the slalom on both lines and a
-    race stint from warmers (short ones here)."""
-    r = tirelab("demo", "--out", tmp_path / "demo", "--cones", "3", "--laps", "1")
+    race stint from warmers, then runs a study and writes its report
+    (short ones here)."""
+    study = tmp_path / "s.yaml"
+    study.write_text("name: s\nbase: {maneuver: {kind: straight, length: 30 m, speed: 12 m/s}}\n"
+                     "factors: {tires.rear.inflation.pressure: [1.7 bar, 2.1 bar]}\n")
+    r = tirelab("demo", "--out", tmp_path / "demo", "--cones", "3", "--laps", "1", "--study", study)
     assert r.returncode == 0, r.stderr
+    for name in ("table.csv", "report.html", "figures/temperatures.png"):
+        assert (tmp_path / "demo" / "study" / name).is_file(), name
     for run in ("slalom_tight", "slalom_wide", "race_stint"):
         for name in ("vehicle.csv", "front.csv", "rear.csv", "ride.png", "summary.json"):
             assert (tmp_path / "demo" / run / name).exists()

@@ -87,13 +87,13 @@ def test_a_killed_study_resumes_with_what_is_missing(tmp_path):
     path = write(tmp_path)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(out), "--workers", "1"]
-    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     study = Study.load(path)
+    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.time() + 300
     while time.time() < deadline and p.poll() is None:
-        if (out / "index.sqlite").exists() and len(Store(out).done()) >= 1:
+        if any(out.glob("runs/*.parquet")) and len(Store(out).done()) >= 1:
             break
-        time.sleep(0.2)
+        time.sleep(0.05)
     os.killpg(p.pid, signal.SIGKILL)
     _, err = p.communicate()
     before = {k: Store(out).channels_path(k).stat().st_mtime_ns for k in Store(out).done()}
@@ -229,3 +229,15 @@ def test_the_papers_three_tests_ship_as_studies(tmp_path):
     assert fx["tight"] > fx["wide"]
     with pytest.raises(ParameterError, match="no such study file .*paper_test_1_lines"):
         Study.load("paper_test_9")
+
+
+def test_the_setups_names_are_the_bike_files_keys(tmp_path):
+    """`bike.fork.angle` and `bike.swingarm.length` (the issue's names)
+    ride what `bike.geometry.caster_angle` and `...swingarm_length` do:
+    the same keys; the columns keep the names given."""
+    text = "name: a\nfactors:\n  bike.fork.angle: [22 deg]\n  bike.swingarm.length: [520 mm]\n"
+    study = Study.load(write(tmp_path, text, "a.yaml"))
+    same = Study.load(write(tmp_path, text.replace("bike.fork.angle", "bike.geometry.caster_angle")
+                            .replace("bike.swingarm.length", "bike.geometry.swingarm_length"), "b.yaml"))
+    assert study.cases[0].key == same.cases[0].key
+    assert list(study.cases[0].values) == ["bike.fork.angle", "bike.swingarm.length"]

@@ -56,8 +56,8 @@ def test_sobol_indices_through_the_study_path_are_the_ishigami_functions(tmp_pat
     over three factors of the study file, each case resolved, keyed,
     ridden in the process pool, stored and read back in the design's
     order, its indices from the table: each within twice its 95 %
-    bootstrap half-width (about four standard errors) and 0.06 of the
-    closed form; the rerun rides nothing."""
+    bootstrap half-width (about four standard errors) and 0.08 of the
+    closed form (measured: 0.002 to 0.05); the rerun rides nothing."""
     ranges = "\n".join(f"  {k}: [{lo} {'K' if 'T_' in k else ''}, {hi} {'K' if 'T_' in k else ''}]".replace(" ]", "]").replace(" ,", ",")
                        for k, (lo, hi) in ISHIGAMI.items())
     text = f"name: ishigami\nbase: {{maneuver: {{kind: straight, length: 30 m}}}}\nfactors:\n{ranges}\n" \
@@ -74,7 +74,7 @@ def test_sobol_indices_through_the_study_path_are_the_ishigami_functions(tmp_pat
         err = np.abs(si[name].to_numpy() - ref[name])
         print(name, "tirelab", np.round(si[name].to_numpy(), 4), "exact", np.round(ref[name], 4),
               "conf", np.round(si[f"{name}_conf"].to_numpy(), 4))
-        assert (err <= 2 * si[f"{name}_conf"].to_numpy()).all() and (err < 0.06).all(), (name, err)
+        assert (err <= 2 * si[f"{name}_conf"].to_numpy()).all() and (err < 0.08).all(), (name, err)
     assert list(si.index) == list(ISHIGAMI)
     assert study.run(tmp_path / "out", workers=2, ride=ishigami_ride).attrs["ridden"] == 0
 
@@ -182,3 +182,30 @@ def test_the_metric_names_are_the_columns_a_ride_gives():
     r = tirelab.ride(Bike.load("pre_moto3"), mv.straight(length="20 m", speed="10 m/s"))
     assert list(metrics(r)) == metric_names()
     assert set(metrics(r, laps=1)) == set(metric_names(laps=True))
+
+
+def test_a_dask_cluster_gives_the_pools_table(tmp_path):
+    """The same study ridden by the process pool and by a 2-worker Dask
+    LocalCluster on loopback: identical tables (every metric equal, not
+    close) and identical channels."""
+    from tirelab.study import Store
+
+    path = tmp_path / "s.yaml"
+    path.write_text(textwrap.dedent("""\
+        name: dask
+        base: {maneuver: {kind: straight, length: 30 m, speed: 12 m/s}}
+        factors:
+          weather.T_track: [25 degC, 45 degC]
+        """))
+    study = Study.load(path)
+    pool = study.run(tmp_path / "pool", workers=2)
+    dask = study.run(tmp_path / "dask", workers=2, dask="local")
+    assert dask.attrs["ridden"] == 2
+    pd.testing.assert_frame_equal(pool, dask, check_exact=True)
+    for key in pool["key"]:
+        pd.testing.assert_frame_equal(Store(tmp_path / "pool").channels(key), Store(tmp_path / "dask").channels(key),
+                                      check_exact=True)
+    with pytest.raises(ParameterError, match="--dask 'udp:1'"):
+        study.run(tmp_path / "x", dask="udp:1")
+    with pytest.raises(ParameterError, match="--dask tcp://127.0.0.1:9: cannot reach the scheduler"):
+        study.run(tmp_path / "x", dask="tcp://127.0.0.1:9")

@@ -397,10 +397,16 @@ def ride_command(
 @app.command()
 def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder for the demo results"),
          cones: int = typer.Option(30, help="slalom cones (18 m apart)"),
-         laps: int = typer.Option(8, help="laps of the race stint")):
+         laps: int = typer.Option(8, help="laps of the race stint"),
+         study: str = typer.Option("rear_pressure_race_lap", help="the setup study to run and report (a shipped "
+                                   "study's name or a STUDY.yaml)")):
     """Ride the source paper's Pre-Moto3 through its slalom on both lines (tight, path A; wide, path B),
     and on Moto3-size slicks a race stint from warmers (laps of the test circuit at a racer's pace),
-    both tires coupled with 16 ribs; write each ride (vehicle, both tires, figure) and print the summary."""
+    both tires coupled with 16 ribs; write each ride (vehicle, both tires, figure) and print the summary;
+    then run a small setup study (the rear's pressure on a race lap) and write its report."""
+    from .report import write_report
+    from .study import Study
+
     from .vehicle import Bike
     from .vehicle import maneuvers as mv
 
@@ -424,8 +430,12 @@ def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder fo
     summaries[f"pre_moto3_moto3_tires {laps} lap{'s' if laps > 1 else ''} from warmers"] = result.summary()
     (out_dir / "summary.json").write_text(json.dumps(summaries, indent=2))
     _print_ride(summaries)
+    the_study = Study.load(study)
+    table = the_study.run(out_dir / "study")
+    page = write_report(out_dir / "study")
+    out.print(f"study {the_study.name}: {len(table)} runs, {int(table['crashed'].sum())} crashed; report {page}")
     out.print(f"demo results and figures in {out_dir}/ (slalom_tight/, slalom_wide/, race_stint/: vehicle.csv, "
-              "front.csv, rear.csv, ride.png; summary.json)")
+              "front.csv, rear.csv, ride.png; summary.json; study/: table.csv, report.html, figures/)")
 
 
 @study_app.command("run")

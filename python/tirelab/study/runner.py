@@ -152,7 +152,7 @@ class Riders:
                                              host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
                 self._client = Client(self._cluster)
             else:
-                self._client = Client(self.dask, timeout="10s")
+                self._client = Client(self.dask, timeout="5s")
         except OSError as e:
             self.__exit__(None, None, None)
             raise ParameterError(f"--dask {self.dask}: cannot reach the scheduler ({str(e).splitlines()[0]})") from None

@@ -15,7 +15,9 @@ into cases; each case resolves to the ride it runs.
 
 A factor path is `bike` (a whole bike: shipped name or YAML path, relative
 to the study file), `bike.KEY` (a dotted key of the bike file, e.g.
-`bike.geometry.caster_angle`, `bike.geometry.swingarm_length`),
+`bike.geometry.caster_angle`, `bike.geometry.swingarm_length`, or their
+aliases `bike.fork.angle`, `bike.fork.offset`, `bike.swingarm.length`,
+`bike.swingarm.pivot_height`),
 `tires.front` or `tires.rear` (a whole tire), `tires.front.KEY`,
 `tires.rear.KEY` or `tires.both.KEY` (a key of the tire file, e.g.
 `tires.rear.inflation.pressure`), `maneuver.ARG` (an argument of the
@@ -55,6 +57,9 @@ ROOTS = ("bike", "tires.front", "tires.rear", "tires.both", "maneuver", "weather
 #: The roots that are factors on their own (a whole bike or tire).
 LEAVES = ("bike", "tires.front", "tires.rear")
 WEATHER_KEYS = ("T_air", "T_track", "road_grip")
+#: The setup's names a race engineer uses, for the bike file's keys.
+BIKE_ALIASES = {"fork.angle": "geometry.caster_angle", "fork.offset": "geometry.fork_offset",
+                "swingarm.length": "geometry.swingarm_length", "swingarm.pivot_height": "geometry.pivot_height"}
 START_KEYS = ("kind", "temperature", "duration", "wait")
 DEFAULT_BASE = {
     "bike": "pre_moto3",
@@ -408,7 +413,7 @@ def _apply(resolved: dict, path: str, value) -> None:
         return
     root, rest = _split(path)
     if root == "bike":
-        resolved["bike"]["changes"][rest] = value
+        resolved["bike"]["changes"][BIKE_ALIASES.get(rest, rest)] = value
     elif root.startswith("tires."):
         resolved["tires"][root.split(".")[1]][rest] = value
     else:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
-from contextlib import closing, contextmanager
+from contextlib import contextmanager
 from pathlib import Path
 
 import pandas as pd
@@ -25,6 +25,7 @@ import pandas as pd
 class Store:
     def __init__(self, folder: str | Path):
         self.folder = Path(folder)
+        self._connection = None
         (self.folder / "runs").mkdir(parents=True, exist_ok=True)
         for stale in [*(self.folder / "runs").glob(".*.tmp"), *self.folder.glob(".*.tmp")]:  # killed before its rename
             stale.unlink(missing_ok=True)
@@ -34,9 +35,20 @@ class Store:
 
     @contextmanager
     def _db(self):
-        """A connection, committed on success and closed either way."""
-        with closing(sqlite3.connect(self.folder / "index.sqlite", timeout=30)) as db, db:
+        """The store's connection, committed on success (rolled back on failure)."""
+        if self._connection is None:
+            self._connection = sqlite3.connect(self.folder / "index.sqlite", timeout=30)
+            # write-ahead log, synced at checkpoints: a commit is not lost when the process is killed (only
+            # the last ones, were the machine itself to fail), and costs no fsync (11 ms each here otherwise)
+            self._connection.execute("PRAGMA journal_mode=WAL")
+            self._connection.execute("PRAGMA synchronous=NORMAL")
+        with self._connection as db:
             yield db
+
+    def close(self) -> None:
+        if self._connection is not None:
+            self._connection.close()
+            self._connection = None
 
     @staticmethod
     def exists(folder: str | Path) -> bool:
