@@ -132,13 +132,13 @@ def test_the_key_is_what_the_case_rides(tmp_path, monkeypatch):
 def test_a_run_that_fails_is_a_row_with_its_error(tmp_path):
     """A worker's exception becomes the row's error (the study goes on);
     it is not stored, so a rerun tries it again."""
-    from tirelab.study.runner import _worker
+    from tirelab.study.runner import _worker, ride_case
     from tirelab.study.spec import Case
 
     study = Study.load(write(tmp_path))
     case = study.cases[0]
     broken = Case(values=case.values, resolved={**case.resolved, "start": {"kind": "frozen"}}, key=case.key)
-    key, row, ch, error = _worker(study.where, broken)
+    key, row, ch, error = _worker(ride_case, study.where, broken)
     assert key == case.key and row is None and "start.kind = 'frozen'" in error and "\n" not in error
 
 
@@ -218,7 +218,7 @@ def test_the_papers_three_tests_ship_as_studies(tmp_path):
     (fork angle 19.8 against 24.8 deg) as the paper pairs them; Test I
     ridden here on a short slalom (3 cones): the tight line brakes and
     drives more than the wide one (the paper's Table 4 finding)."""
-    pairs = {name: [c.values for c in Study.load(name).cases] for name in Study.names()}
+    pairs = {name: [c.values for c in Study.load(name).cases] for name in Study.names() if name.startswith("paper_")}
     assert pairs == {"paper_test_1_lines": [{"maneuver.line": "tight"}, {"maneuver.line": "wide"}],
                      "paper_test_2_swingarm": [{"bike": "pre_moto3"}, {"bike": "pre_moto3_swingarm_526"}],
                      "paper_test_3_fork": [{"bike": "pre_moto3"}, {"bike": "pre_moto3_fork_24.8"}]}

@@ -10,8 +10,8 @@ into cases; each case resolves to the ride it runs.
     factors:
       bike.geometry.caster_angle: [19.8 deg, 24.8 deg]
       maneuver.line: [tight, wide]
-    design: factorial            # or {cases: [{maneuver.line: tight}, ...]},
-                                 # or {latin_hypercube: {samples: 20, seed: 1}} (factors as ranges)
+    design: factorial            # or {cases: [...]}, {latin_hypercube: ...}, {sobol: ...},
+                                 # {optimize: ...}: the designs module
 
 A factor path is `bike` (a whole bike: shipped name or YAML path, relative
 to the study file), `bike.KEY` (a dotted key of the bike file, e.g.
