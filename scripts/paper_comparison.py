@@ -3,7 +3,8 @@
 rear mean |Fx|, |Fy| and mean speed on the two lines against its Table 4,
 the direction of its tread temperature findings (line, fork angle,
 swingarm), each study's report (its pair figure in the paper's style, with
-a zoom, and Table 4), and figures like its Figs 6-8 (docs/figures/ride_*.png).
+a zoom, and Table 4; the pair figures copied to docs/figures/paper_test_*_pair.png),
+and figures like its Figs 6-8 (docs/figures/ride_*.png).
 
 Run: .venv/bin/python scripts/paper_comparison.py [RESULTS_DIR]   (default paper-results/)
 """
@@ -11,6 +12,7 @@ Run: .venv/bin/python scripts/paper_comparison.py [RESULTS_DIR]   (default paper
 from __future__ import annotations
 
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -38,6 +40,8 @@ def main(results: Path) -> dict:
         study = Study.load(name)
         table = study.run(results / name)
         write_report(results / name)
+        OUT.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(results / name / "figures" / "pair.png", OUT / f"{name}_pair.png")
         store = Store(results / name)
         for case, (_, row) in zip(study.cases, table.iterrows()):
             assert not row["crashed"], (name, case.values, row["crash"])

@@ -81,13 +81,13 @@ def temperatures(r: StudyResults, chosen: list[str], path: Path) -> None:
 def pair(r: StudyResults, keys: list[str], path: Path) -> None:
     """Two runs in the source paper's style (its Figs 6a, 7, 8): the rear
     tread surface, core and base against time, the first run solid, the
-    second dashed, with a zoom on the last fifth of the ride."""
+    second dashed, with a zoom on the last fifth of the time both ride."""
     fig, ax = plt.subplots(figsize=(9, 5.2))
     zoom = ax.inset_axes([0.58, 0.08, 0.4, 0.38])
-    t_end = 0.0
+    t_end = np.inf
     for style, key in zip(("-", "--"), keys):
         ch = r.channels(key)
-        t_end = max(t_end, float(ch.index[-1]))
+        t_end = min(t_end, float(ch.index[-1]))
         for i, layer in enumerate(LAYERS):
             name = f"rear.{layer}"
             if name not in ch:
@@ -99,7 +99,8 @@ def pair(r: StudyResults, keys: list[str], path: Path) -> None:
     zoom.set_xlim(0.8 * t_end, t_end)
     lines = [l for l in zoom.get_lines()]
     if lines:
-        y = np.concatenate([l.get_ydata()[l.get_xdata() >= 0.8 * t_end] for l in lines])
+        y = np.concatenate([np.asarray(l.get_ydata())[(np.asarray(l.get_xdata()) >= 0.8 * t_end)
+                                                      & (np.asarray(l.get_xdata()) <= t_end)] for l in lines])
         if y.size:
             pad = 0.05 * (y.max() - y.min() + 1e-9)
             zoom.set_ylim(y.min() - pad, y.max() + pad)
