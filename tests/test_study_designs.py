@@ -85,8 +85,10 @@ def test_sobol_indices_through_the_study_path_are_the_ishigami_functions(tmp_pat
     ("{optimize: {trials: 4, objectives: {'rear.window.time_inn[s]': maximize}}}", "'rear.window.time_inn[s]' is no metric"),
     ("{optimize: {trials: 4}}", "key 'design.optimize.objectives': required"),
     ("{optimize: {trials: 4, objectives: {'rear.window.time_in[s]': most}}}", "maximize or minimize"),
-    ("{optimize: {trials: 4, objectives: {crashed: minimize}, constraints: ['rear.T_tread_core.peak[degC] < 90']}}",
+    ("{optimize: {trials: 4, objectives: {'mean_speed[m/s]': maximize}, constraints: ['rear.T_tread_core.peak[degC] < 90']}}",
      "constraints[0]"),
+    ("{optimize: {trials: 4, objectives: {crashed: minimize}}}", "not a number to optimize"),
+    ("{latin_hypercube: {samples: 4, seed: abc}}", "key 'design.latin_hypercube.seed'"),
     ("{anneal: {steps: 3}}", "key 'design'"),
 ])
 def test_bad_designs_are_one_line_errors_naming_file_and_key(tmp_path, design, message):
@@ -209,3 +211,46 @@ def test_a_dask_cluster_gives_the_pools_table(tmp_path):
         study.run(tmp_path / "x", dask="udp:1")
     with pytest.raises(ParameterError, match="--dask tcp://127.0.0.1:9: cannot reach the scheduler"):
         study.run(tmp_path / "x", dask="tcp://127.0.0.1:9")
+
+
+def choice_ride(where, case):
+    """A stand-in ride over three pressures; its `w[s]` has no value above
+    2 bar (as a warm-up time the window never reached)."""
+    from tirelab.units import si
+
+    p = si(case.resolved["tires"]["rear"]["inflation.pressure"], "Pa", "p") / 1e5
+    return ({"f1[-]": (p - 1.9) ** 2, "w[s]": None if p > 2.0 else 10 * p, "crashed": False},
+            pd.DataFrame({"f1": [p]}, index=pd.Index([0.0], name="t")))
+
+
+def test_repeated_trials_and_constraints_without_a_value(tmp_path, monkeypatch):
+    """Three choices, ten trials: the sampler asks cases again (each ridden
+    once); a constraint whose metric has no value makes the trial
+    infeasible, not the study fail; the report is written. A Sobol design
+    of one factor, whose Saltelli matrices repeat points, loads."""
+    import tirelab.study.runner as runner
+    from tirelab.report import write_report
+
+    monkeypatch.setattr(runner, "metric_names", lambda laps=False: ["f1[-]", "w[s]"])
+    path = tmp_path / "s.yaml"
+    path.write_text(textwrap.dedent("""\
+        name: choices
+        base: {maneuver: {kind: straight, length: 30 m}}
+        factors:
+          tires.rear.inflation.pressure: [1.7 bar, 1.9 bar, 2.1 bar]
+        design:
+          optimize:
+            trials: 10
+            seed: 1
+            objectives: {"f1[-]": minimize}
+            constraints: ["w[s] <= 30"]
+        """))
+    table = Study.load(path).run(tmp_path / "out", workers=1, ride=choice_ride)
+    assert len(table) == 10 and table["key"].nunique() <= 3 and table.attrs["ridden"] == table["key"].nunique()
+    high = table["tires.rear.inflation.pressure"] == "2.1 bar"
+    assert not table[high]["feasible"].any() and table[~high]["feasible"].all()
+    assert list(table[table["pareto"]]["tires.rear.inflation.pressure"].unique()) == ["1.9 bar"]
+    assert write_report(tmp_path / "out").is_file()
+    one = tmp_path / "one.yaml"
+    one.write_text("name: one\nfactors: {weather.T_air: [280 K, 300 K]}\ndesign: {sobol: {samples: 4}}\n")
+    assert len(Study.load(one).cases) == 4 * 3

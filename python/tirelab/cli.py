@@ -513,8 +513,12 @@ def study_status(study_file: Path = typer.Argument(..., help="STUDY.yaml"),
     study = Study.load(study_file)
     folder = Path(out_dir or study.default_folder)
     done = Store(folder).done() if Store.exists(folder) else set()
-    n = sum(c.key in done for c in study.cases)
-    out.print(f"study {study.name}: {n} of {len(study.cases)} cases stored in {folder}/")
+    if study.design.kind == "optimize":  # its cases are asked as it runs: the runs stored of its trials
+        out.print(f"study {study.name}: an optimization of {study.design.options['trials']} trials; "
+                  f"{len(done)} runs stored in {folder}/")
+        return
+    n = len(done & {c.key for c in study.cases})
+    out.print(f"study {study.name}: {n} of {len({c.key for c in study.cases})} cases stored in {folder}/")
 
 
 def _version(value: bool) -> None:

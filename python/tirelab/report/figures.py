@@ -27,7 +27,7 @@ def sobol_table(r: StudyResults) -> dict[str, pd.DataFrame]:
 
     if r.kind != "sobol":
         return {}
-    design = Design.from_description(r.study["design"], len(r.table))
+    design = Design.from_description(r.study["design"], len(r.study.get("keys", [])))
     out = {}
     metrics = r.headline() or [c for c in r.table.columns if c not in ("key", "error", *r.factors)
                                and not c.endswith("[SI]") and pd.api.types.is_numeric_dtype(r.table[c])
@@ -40,7 +40,8 @@ def sobol_table(r: StudyResults) -> dict[str, pd.DataFrame]:
     return out
 
 
-def write_all(r: StudyResults, chosen: list[str], folder: Path) -> None:
+def write_all(r: StudyResults, chosen: list[str], folder: Path) -> list[str]:
+    """The figures into `folder`; their names."""
     if chosen and any(f"{end}.T_tread_core" in r.channels(chosen[0]) for end in ("front", "rear")):
         temperatures(r, chosen, folder / "temperatures.png")
         if len(chosen) >= 2:
@@ -51,11 +52,12 @@ def write_all(r: StudyResults, chosen: list[str], folder: Path) -> None:
         sobol(indices, folder / "sobol.png")
     if r.kind == "optimize":
         pareto(r, folder / "pareto.png")
+    return sorted(p.name for p in folder.glob("*.png"))
 
 
 def temperatures(r: StudyResults, chosen: list[str], path: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
-    row = r.table.set_index("key")
+    row = r.runs()
     for ax, end in zip(axes, ("front", "rear")):
         if chosen and f"{end}.window.lower[degC]" in row:
             ax.axhspan(row[f"{end}.window.lower[degC]"][chosen[0]], row[f"{end}.window.upper[degC]"][chosen[0]],

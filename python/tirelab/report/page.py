@@ -36,8 +36,12 @@ def write_report(folder: str | Path, runs: list[str] | None = None) -> Path:
     def fill(tmp: Path) -> None:
         (tmp / "report.html").write_text(page, encoding="utf-8")
 
+    written: list[str] = []
+    in_place(r.folder / "figures", lambda tmp: written.extend(figures.write_all(r, chosen, tmp)))
+    for old in (r.folder / "figures").glob("*.png"):  # a figure of an earlier report this one has not
+        if old.name not in written:
+            old.unlink()
     in_place(r.folder, fill)
-    in_place(r.folder / "figures", lambda tmp: figures.write_all(r, chosen, tmp))
     return r.folder / "report.html"
 
 
@@ -121,7 +125,7 @@ def _temperatures(r: StudyResults, chosen: list[str]) -> str:
     from plotly.subplots import make_subplots
 
     fig = make_subplots(rows=1, cols=2, subplot_titles=("front tire", "rear tire"), shared_yaxes=True)
-    row = r.table.set_index("key")
+    row = r.runs()
     for col, end in enumerate(("front", "rear"), start=1):
         lo, hi = row.get(f"{end}.window.lower[degC]"), row.get(f"{end}.window.upper[degC]")
         if lo is not None and hi is not None and chosen:

@@ -85,7 +85,7 @@ class StudyResults:
     def chosen(self, runs: list[str] | None = None, most: int = 6) -> list[str]:
         """The runs to plot: those named (keys or their first characters),
         or up to `most` spread evenly over the stored ones."""
-        keys = list(self.ok()["key"])
+        keys = list(dict.fromkeys(self.ok()["key"]))
         if runs:
             out = []
             for r in runs:
@@ -101,9 +101,13 @@ class StudyResults:
             return keys
         return [keys[i] for i in np.linspace(0, len(keys) - 1, most).round().astype(int)]
 
+    def runs(self) -> pd.DataFrame:
+        """One row per run, by key (an optimization's table may ask a case twice)."""
+        return self.table.drop_duplicates("key").set_index("key")
+
     def label(self, key: str) -> str:
         """A run's factor values, short."""
-        row = self.table[self.table["key"] == key].iloc[0]
+        row = self.runs().loc[key]
         parts = [f"{f.split('.')[-1]}={row[f]}" for f in self.factors]
         return ", ".join(parts) or key[:8]
 

@@ -9,7 +9,8 @@
                                      rear.T_tread_core.peak[degC]: minimize},
                         constraints: ["rear.pressure_gain[bar] <= 0.2"]}}
 
-A range is two quantities in one unit (or two numbers). An optimization
+A range is two quantities in one unit (or two numbers; two whole numbers,
+a count such as cones or laps, give whole numbers). An optimization
 takes a factor of two quantities (or numbers) as a range and any other list
 as its choices. Its cases are not known before it runs: each batch of trials
 is asked of the sampler once the previous batch is told (Optuna's ask and
@@ -30,6 +31,8 @@ from ..errors import ParameterError
 
 KINDS = ("factorial", "cases", "latin_hypercube", "sobol", "optimize")
 DIRECTIONS = ("maximize", "minimize")
+#: Metrics that are not numbers (an optimization cannot aim at them).
+NOT_NUMBERS = ("crashed", "crash")
 #: A constraint: a metric, <= or >=, a number in the metric's unit.
 _CONSTRAINT = re.compile(r"^\s*(\S+)\s*(<=|>=)\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*$")
 
@@ -43,9 +46,13 @@ class Range:
     low: float
     high: float
     unit: str
+    #: Both ends whole numbers without a unit (a count: cones, laps): values rounded to whole numbers.
+    integer: bool = False
 
     def value(self, x: float):
         """The factor value at `x` (in the range's unit), as a study file would give it."""
+        if self.integer:
+            return int(round(x))
         return x if not self.unit else f"{x!r} {self.unit}"
 
 
@@ -78,7 +85,7 @@ class Design:
     def describe(self) -> dict:
         """The design as plain data (what a study's folder records of it)."""
         return {"kind": self.kind, "options": self.options,
-                "ranges": [[r.path, r.low, r.high, r.unit] for r in self.ranges],
+                "ranges": [[r.path, r.low, r.high, r.unit, r.integer] for r in self.ranges],
                 "choices": self.choices, "objectives": self.objectives,
                 "constraints": [list(c) for c in self.constraints]}
 
@@ -155,7 +162,8 @@ def _range(path: str, values, where: str, kind: str) -> Range:
                              f"unit ({str(e).splitlines()[0]})") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
         raise ParameterError(f"{where}: key 'factors.{path}': {values}: the high end must be above the low")
-    return Range(path, lo, hi, "" if unit == ureg.dimensionless else f"{unit:~}")
+    integer = all(isinstance(v, int) and not isinstance(v, bool) for v in values)
+    return Range(path, lo, hi, "" if unit == ureg.dimensionless else f"{unit:~}", integer)
 
 
 def _ranges(factors: dict, where: str, kind: str) -> tuple[Range, ...]:
@@ -172,6 +180,7 @@ def _latin_hypercube(options, factors: dict, where: str) -> Design:
 
     o = _options(options, "latin_hypercube", {"samples": ..., "seed": 0}, where)
     n = _count(o["samples"], "design.latin_hypercube.samples", where, 2)
+    _count(o["seed"], "design.latin_hypercube.seed", where, 0)
     ranges = _ranges(factors, where, "Latin hypercube")
     sample = qmc.LatinHypercube(d=len(ranges), seed=o["seed"]).random(n)
     values = [{r.path: r.value(float(r.low + u * (r.high - r.low))) for r, u in zip(ranges, row)} for row in sample]
@@ -187,6 +196,7 @@ def _sobol(options, factors: dict, where: str) -> Design:
 
     o = _options(options, "sobol", {"samples": ..., "seed": 0, "second_order": False}, where)
     n = _count(o["samples"], "design.sobol.samples", where, 2)
+    _count(o["seed"], "design.sobol.seed", where, 0)
     if n & (n - 1):
         raise ParameterError(f"{where}: key 'design.sobol.samples': {n}: a power of 2 (Sobol sequences are "
                              f"balanced only there)")
@@ -202,6 +212,7 @@ def _optimize(options, factors: dict, where: str, check_metric) -> Design:
     o = _options(options, "optimize", {"trials": ..., "objectives": ..., "seed": 0, "batch": 4,
                                        "constraints": [], "sampler": "auto"}, where)
     _count(o["trials"], "design.optimize.trials", where, 1)
+    _count(o["seed"], "design.optimize.seed", where, 0)
     _count(o["batch"], "design.optimize.batch", where, 1)
     if o["sampler"] not in ("auto", "tpe", "nsga2", "random"):
         raise ParameterError(f"{where}: key 'design.optimize.sampler': {o['sampler']!r}: auto, tpe, nsga2 or random")
@@ -210,6 +221,8 @@ def _optimize(options, factors: dict, where: str, check_metric) -> Design:
         raise ParameterError(f"{where}: key 'design.optimize.objectives': a mapping of metrics to maximize or minimize")
     for name, direction in objectives.items():
         check_metric(name, f"design.optimize.objectives.{name}")
+        if name in NOT_NUMBERS:
+            raise ParameterError(f"{where}: key 'design.optimize.objectives.{name}': not a number to optimize")
         if direction not in DIRECTIONS:
             raise ParameterError(f"{where}: key 'design.optimize.objectives.{name}': {direction!r}: maximize or minimize")
     if not isinstance(o["constraints"], list):
@@ -221,6 +234,8 @@ def _optimize(options, factors: dict, where: str, check_metric) -> Design:
             raise ParameterError(f"{where}: key 'design.optimize.constraints[{i}]': {text!r}: 'METRIC <= VALUE' "
                                  f"or 'METRIC >= VALUE' (VALUE a number in the metric's unit)")
         check_metric(m[1], f"design.optimize.constraints[{i}]")
+        if m[1] in NOT_NUMBERS:
+            raise ParameterError(f"{where}: key 'design.optimize.constraints[{i}]': {m[1]!r} is not a number")
         constraints.append((m[1], m[2], float(m[3])))
     if not factors:
         raise ParameterError(f"{where}: key 'factors': an optimization needs factors (ranges or choices)")

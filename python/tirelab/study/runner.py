@@ -15,11 +15,12 @@ import os
 import re
 import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
+from ..errors import ParameterError, TirelabError
 from .spec import Case, Study, build, label, version
 from .store import Store
 
@@ -173,15 +174,23 @@ class Riders:
     def ridden(self, where: str, cases: list[Case]):
         if self._pool is not None:
             futures = [self._pool.submit(_worker, self.ride, where, c) for c in cases]
-            for fut in as_completed(futures):
-                yield fut.result()
+            try:
+                for fut in as_completed(futures):
+                    yield fut.result()
+            except BrokenProcessPool:
+                raise TirelabError("a study worker process died (killed, or out of memory); what finished is stored: "
+                                   "run the study again to resume") from None
             return
         from distributed import as_completed as dask_completed
 
         futures = [self._client.submit(_worker, self.ride, where, c, pure=False) for c in cases]
         try:
             for fut in dask_completed(futures):
-                yield fut.result()
+                try:
+                    yield fut.result()
+                except Exception as e:  # a worker lost (KilledWorker), not a ride's failure (`_worker` catches those)
+                    raise TirelabError(f"--dask {self.dask}: a worker died ({type(e).__name__}); what finished is "
+                                       f"stored: run the study again to resume") from None
         finally:
             self._client.cancel(futures)
 
@@ -199,9 +208,9 @@ def run(study: Study, folder, *, workers: int | None = None, dask: str | None = 
     (`ride_case` unless given; a module-level function, to reach the
     processes)."""
     riders = Riders(workers, dask, ride)
-    store = Store(folder)
-    store.write_json("study.json", describe(study))
-    with riders:
+    with riders:  # a cluster that cannot be reached: nothing written
+        store = Store(folder)
+        store.write_json("study.json", describe(study))
         if study.design.kind == "optimize":
             out = optimize(study, store, riders, progress)
         else:
@@ -212,8 +221,8 @@ def run(study: Study, folder, *, workers: int | None = None, dask: str | None = 
 
 def _run_cases(study: Study, store: Store, riders: Riders, progress) -> pd.DataFrame:
     done = store.done()
-    todo = [c for c in study.cases if c.key not in done]
-    total, finished = len(study.cases), len(study.cases) - len(todo)
+    todo = list({c.key: c for c in study.cases if c.key not in done}.values())  # a design may repeat a case
+    total, finished = len(todo) + len(done & {c.key for c in study.cases}), len(done & {c.key for c in study.cases})
     errors: dict[str, str] = {}
     by_key = {c.key: c for c in todo}
     if progress:
@@ -257,10 +266,16 @@ def optimize(study: Study, store: Store, riders: Riders, progress) -> pd.DataFra
         progress(0, total)
     while asked < total:
         trials = [ostudy.ask() for _ in range(min(o["batch"], total - asked))]
-        cases = [make_case(study.base, _suggest(t, d), study.where) for t in trials]
+        cases, errors = [], {}
+        for t in trials:
+            values = _suggest(t, d)
+            try:
+                cases.append(make_case(study.base, values, study.where))
+            except ParameterError as e:  # a combination that cannot ride (each factor alone was checked at load)
+                cases.append(Case(values=values, resolved={}, key=f"unbuilt-{t.number}"))
+                errors[cases[-1].key] = str(e)
         done = store.done()
-        todo = list({c.key: c for c in cases if c.key not in done}.values())
-        errors = {}
+        todo = list({c.key: c for c in cases if c.key not in done and c.key not in errors}.values())
         for key, row, ch, error in riders.ridden(study.where, todo):
             if error is None:
                 store.put(key, study.name, version(), _values(next(c for c in todo if c.key == key)), row, ch)
@@ -269,12 +284,14 @@ def optimize(study: Study, store: Store, riders: Riders, progress) -> pd.DataFra
                 errors[key] = error
         stored = {r["key"]: r for r in store.rows([c.key for c in cases]).to_dict("records")}
         for t, c in zip(trials, cases):
-            row = {"trial": t.number, **(stored.get(c.key) or {"key": c.key, **_values(c)}),
+            row = {"trial": t.number, **(stored.get(c.key) or {"key": c.key, **(_values(c) if c.resolved else c.values)}),
                    "error": errors.get(c.key, "")}
             values = [row.get(n, math.nan) for n in names]
-            ok = not row["error"] and not row.get("crashed") and all(_finite(x) for x in values)
+            measured = [row.get(m) for m, _, _ in d.constraints]
+            ok = (not row["error"] and not row.get("crashed") and all(_finite(x) for x in values)
+                  and all(_finite(x) for x in measured))  # a constraint's metric without a value: not told
             if ok:
-                violations = [(row[m] - v if op == "<=" else v - row[m]) for m, op, v in d.constraints]
+                violations = [(x - v if op == "<=" else v - x) for x, (_, op, v) in zip(measured, d.constraints)]
                 for i, x in enumerate(violations):  # feasible where <= 0, as Optuna's samplers read them
                     t.set_constraint(f"c{i}", x)
                 ostudy.tell(t, values)
@@ -293,8 +310,10 @@ def optimize(study: Study, store: Store, riders: Riders, progress) -> pd.DataFra
 
 
 def _suggest(trial, d) -> dict:
-    """A trial's factor values: a float in each range, one of each factor's choices."""
-    values = {r.path: r.value(trial.suggest_float(r.path, r.low, r.high)) for r in d.ranges}
+    """A trial's factor values: a number in each range (whole for a range of
+    whole numbers), one of each factor's choices."""
+    values = {r.path: r.value(trial.suggest_int(r.path, int(r.low), int(r.high)) if r.integer
+                              else trial.suggest_float(r.path, r.low, r.high)) for r in d.ranges}
     values.update({path: trial.suggest_categorical(path, choices) for path, choices in d.choices.items()})
     return values
 

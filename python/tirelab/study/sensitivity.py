@@ -49,5 +49,9 @@ def main_effects(table: pd.DataFrame, factors: list[str], metric: str, sampled: 
         x = table[f"{f}[SI]"] if sampled and f"{f}[SI]" in table else table.get(f)
         if x is None:
             continue
-        out[f] = y.groupby(x.astype(str) if x.dtype == object else x).mean()
+        means = y.groupby(x.astype(str) if x.dtype == object else x).mean()
+        if not sampled and f"{f}[SI]" in table:  # levels as given, in the order of their values
+            order = table.groupby(x.astype(str))[f"{f}[SI]"].first().sort_values().index
+            means = means.reindex(order)
+        out[f] = means
     return out

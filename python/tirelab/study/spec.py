@@ -170,6 +170,9 @@ class Study:
             raise ParameterError(f"{where}: key 'factors': a mapping of dotted paths to lists of values")
         for path, values in factors.items():
             _check_path(path, where, f"factors.{path}")
+            same = [p for p in factors if p != path and _target(p) == _target(path)]
+            if same:
+                raise ParameterError(f"{where}: key 'factors.{path}': the same setting as 'factors.{same[0]}'")
             if not isinstance(values, list) or not values:
                 raise ParameterError(f"{where}: key 'factors.{path}': a non-empty list of values")
         the_design = designs.design(raw.get("design", "factorial"), factors, where,
@@ -181,7 +184,7 @@ class Study:
             for v in _corners(the_design):
                 case(base, v, where, memo)
         keys = [c.key for c in cases]
-        if len(set(keys)) < len(keys):
+        if len(set(keys)) < len(keys) and the_design.kind != "sobol":  # Saltelli's matrices may repeat a point
             i = next(i for i, k in enumerate(keys) if keys.index(k) < i)
             raise ParameterError(f"{where}: key 'design': cases {keys.index(keys[i])} and {i} ride the same "
                                  f"({cases[i].values})")
@@ -395,6 +398,14 @@ def _check_path(path: str, where: str, key: str) -> None:
         raise ParameterError(f"{where}: key '{key}': unknown weather key '{rest}' ({', '.join(WEATHER_KEYS)})")
     if root == "start" and rest not in START_KEYS:
         raise ParameterError(f"{where}: key '{key}': unknown start key '{rest}' ({', '.join(START_KEYS)})")
+
+
+def _target(path: str) -> str:
+    """What a factor path sets, aliases resolved (two paths that set one thing clash)."""
+    if path in LEAVES:
+        return path
+    root, rest = _split(path)
+    return f"bike.{BIKE_ALIASES.get(rest, rest)}" if root == "bike" else path
 
 
 def _split(path: str) -> tuple[str, str]:

@@ -27,8 +27,9 @@ class Store:
         self.folder = Path(folder)
         self._connection = None
         (self.folder / "runs").mkdir(parents=True, exist_ok=True)
-        for stale in [*(self.folder / "runs").glob(".*.tmp"), *self.folder.glob(".*.tmp")]:  # killed before its rename
-            stale.unlink(missing_ok=True)
+        for stale in [*(self.folder / "runs").glob(".*.tmp"), *self.folder.glob(".*.tmp")]:
+            if not _alive(stale):  # a write killed before its rename (not one another process is making)
+                stale.unlink(missing_ok=True)
         with self._db() as db:
             db.execute("CREATE TABLE IF NOT EXISTS runs (key TEXT PRIMARY KEY, study TEXT, tirelab TEXT, "
                        "values_json TEXT, metrics_json TEXT)")
@@ -99,3 +100,20 @@ class Store:
 
     def channels(self, key: str) -> pd.DataFrame:
         return pd.read_parquet(self.channels_path(key))
+
+
+def _alive(tmp: Path) -> bool:
+    """Whether the process that writes `tmp` (`.NAME.PID.tmp`) still runs."""
+    try:
+        pid = int(tmp.name.rsplit(".", 2)[-2])
+    except (ValueError, IndexError):
+        return False
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
