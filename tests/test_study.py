@@ -106,6 +106,28 @@ def test_a_killed_study_resumes_with_what_is_missing(tmp_path):
     assert all(Store(out).channels_path(k).stat().st_mtime_ns == t for k, t in before.items())
 
 
+def test_ctrl_c_stops_a_study_and_the_rerun_resumes(tmp_path):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) once a
+    run is stored: one line, exit status 130; the rerun rides only what
+    was missing."""
+    path = write(tmp_path)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(out), "--workers", "1"]
+    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 300
+    while time.time() < deadline and p.poll() is None:
+        if any(out.glob("runs/*.parquet")) and len(Store(out).done()) >= 1:
+            break
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    stored = len(Store(out).done())
+    assert p.returncode == 130 and err.strip() == "tirelab: interrupted", (p.returncode, err)
+    assert 1 <= stored < 4
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0 and f"{4 - stored} ridden now, {stored} already stored" in r.stdout, r.stdout + r.stderr
+
+
 def test_the_key_is_what_the_case_rides(tmp_path, monkeypatch):
     """The key changes when the bike file changes on disk, even under the
     same name and factor values; whole bikes are factors; the same study
