@@ -150,3 +150,32 @@ def _png(path):
     import matplotlib.image
 
     return np.asarray(matplotlib.image.imread(path), dtype=float)
+
+
+def failing_ride(where, case):
+    """The Ishigami stand-in, failing for the road grip's upper quarter."""
+    if float(case.resolved["weather"]["road_grip"]) > 1.25:
+        raise RuntimeError("a stand-in failure")
+    return ishigami_ride(where, case)
+
+
+def test_a_sampled_design_with_failed_runs_is_reported(tmp_path):
+    """A Latin hypercube whose runs partly fail: the failed rows are in the
+    table with their error, effects are drawn from the others, a case list
+    design too; no figure of an earlier report stays behind."""
+    path = tmp_path / "l.yaml"
+    path.write_text("name: lhs\nbase: {maneuver: {kind: straight, length: 30 m}}\nfactors:\n"
+                    "  weather.T_air: [280 K, 300 K]\n  weather.T_track: [290 K, 330 K]\n  weather.road_grip: [0.5, 1.5]\n"
+                    "design: {latin_hypercube: {samples: 12, seed: 2}}\n")
+    table = Study.load(path).run(tmp_path / "out", workers=2, ride=failing_ride)
+    assert (table["error"] != "").sum() == 3
+    (tmp_path / "out" / "figures").mkdir(exist_ok=True)
+    (tmp_path / "out" / "figures" / "pareto.png").write_bytes(b"old")
+    text = write_report(tmp_path / "out").read_text()
+    assert "a stand-in failure" in text and "plot-effects" in text
+    assert not (tmp_path / "out" / "figures" / "pareto.png").exists()
+    cases = tmp_path / "c.yaml"
+    cases.write_text("name: cases\nbase: {maneuver: {kind: straight, length: 30 m}}\n"
+                     "design: {cases: [{weather.T_air: 285 K}, {weather.T_track: 300 K, weather.road_grip: 0.8}]}\n")
+    Study.load(cases).run(tmp_path / "c", workers=1, ride=ishigami_ride)
+    assert "The study table" in write_report(tmp_path / "c").read_text()

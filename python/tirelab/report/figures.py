@@ -29,10 +29,7 @@ def sobol_table(r: StudyResults) -> dict[str, pd.DataFrame]:
         return {}
     design = Design.from_description(r.study["design"], len(r.study.get("keys", [])))
     out = {}
-    metrics = r.headline() or [c for c in r.table.columns if c not in ("key", "error", *r.factors)
-                               and not c.endswith("[SI]") and pd.api.types.is_numeric_dtype(r.table[c])
-                               and r.table[c].dtype != bool][:3]
-    for m in metrics:
+    for m in r.headline():
         try:
             out[m] = sobol_indices(design, r.table, m)
         except ParameterError:  # a crashed or failed run: no indices for this metric

@@ -72,7 +72,13 @@ class StudyResults:
         return t[t["error"] == ""] if "error" in t else t
 
     def headline(self) -> list[str]:
-        return [m for m in HEADLINE if m in self.table and pd.to_numeric(self.table[m], errors="coerce").notna().any()]
+        """The metrics to lead with: those of HEADLINE the table has values
+        of, or (a study of other metrics, such as a stand-in ride's) its
+        first three numeric columns."""
+        found = [m for m in HEADLINE if m in self.table and pd.to_numeric(self.table[m], errors="coerce").notna().any()]
+        return found or [c for c in self.table.columns if c not in ("key", "error", "trial", *self.factors)
+                         and not c.endswith("[SI]") and pd.api.types.is_numeric_dtype(self.table[c])
+                         and self.table[c].dtype != bool][:3]
 
     def shown_columns(self) -> list[str]:
         extra = [c for c in ("trial", "feasible", "pareto") if c in self.table]
