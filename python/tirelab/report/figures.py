@@ -54,11 +54,9 @@ def write_all(r: StudyResults, chosen: list[str], folder: Path) -> list[str]:
 
 def temperatures(r: StudyResults, chosen: list[str], path: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
-    row = r.runs()
     for ax, end in zip(axes, ("front", "rear")):
-        if chosen and f"{end}.window.lower[degC]" in row:
-            ax.axhspan(row[f"{end}.window.lower[degC]"][chosen[0]], row[f"{end}.window.upper[degC]"][chosen[0]],
-                       color="tab:green", alpha=0.12, label="window (tread core)")
+        for i, (lo, hi) in enumerate(r.windows(end, chosen)):  # more than one where a factor changes the compound
+            ax.axhspan(lo, hi, color="tab:green", alpha=0.12, label="window (tread core)" if i == 0 else None)
         for i, key in enumerate(chosen):
             ch = r.channels(key)
             for layer in LAYERS:

@@ -125,12 +125,9 @@ def _temperatures(r: StudyResults, chosen: list[str]) -> str:
     from plotly.subplots import make_subplots
 
     fig = make_subplots(rows=1, cols=2, subplot_titles=("front tire", "rear tire"), shared_yaxes=True)
-    row = r.runs()
     for col, end in enumerate(("front", "rear"), start=1):
-        lo, hi = row.get(f"{end}.window.lower[degC]"), row.get(f"{end}.window.upper[degC]")
-        if lo is not None and hi is not None and chosen:
-            fig.add_hrect(y0=float(lo[chosen[0]]), y1=float(hi[chosen[0]]), fillcolor="green", opacity=0.12,
-                          line_width=0, row=1, col=col)
+        for lo, hi in r.windows(end, chosen):  # more than one where a factor changes the compound
+            fig.add_hrect(y0=lo, y1=hi, fillcolor="green", opacity=0.12, line_width=0, row=1, col=col)
         for i, key in enumerate(chosen):
             ch = r.channels(key)
             t = ch.index.to_numpy()

@@ -111,6 +111,16 @@ class StudyResults:
         """One row per run, by key (an optimization's table may ask a case twice)."""
         return self.table.drop_duplicates("key").set_index("key")
 
+    def windows(self, end: str, keys: list[str]) -> list[tuple[float, float]]:
+        """The compound windows (degC) of the tire at `end` over the runs
+        `keys`: one, unless a factor changes the compound."""
+        runs = self.runs()
+        lo, hi = f"{end}.window.lower[degC]", f"{end}.window.upper[degC]"
+        if lo not in runs or hi not in runs:
+            return []
+        bands = runs.loc[[k for k in keys if k in runs.index], [lo, hi]].dropna().drop_duplicates()
+        return [(float(a), float(b)) for a, b in bands.itertuples(index=False)]
+
     def label(self, key: str) -> str:
         """A run's factor values, short."""
         row = self.runs().loc[key]
