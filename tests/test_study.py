@@ -240,7 +240,9 @@ def test_the_papers_three_tests_ship_as_studies(tmp_path):
     (fork angle 19.8 against 24.8 deg) as the paper pairs them; Test I
     ridden here on a short slalom (3 cones): the tight line brakes and
     drives more than the wide one (the paper's Table 4 finding)."""
-    pairs = {name: [c.values for c in Study.load(name).cases] for name in Study.names() if name.startswith("paper_")}
+    shipped = {name: Study.load(name) for name in Study.names()}  # every shipped study loads
+    assert "warmers_and_pressure_race_lap" in shipped  # the demo's
+    pairs = {name: [c.values for c in s.cases] for name, s in shipped.items() if name.startswith("paper_")}
     assert pairs == {"paper_test_1_lines": [{"maneuver.line": "tight"}, {"maneuver.line": "wide"}],
                      "paper_test_2_swingarm": [{"bike": "pre_moto3"}, {"bike": "pre_moto3_swingarm_526"}],
                      "paper_test_3_fork": [{"bike": "pre_moto3"}, {"bike": "pre_moto3_fork_24.8"}]}

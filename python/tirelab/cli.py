@@ -398,12 +398,12 @@ def ride_command(
 def demo(out_dir: Path = typer.Option(Path("demo-out"), "--out", help="folder for the demo results"),
          cones: int = typer.Option(30, help="slalom cones (18 m apart)"),
          laps: int = typer.Option(8, help="laps of the race stint"),
-         study: str = typer.Option("rear_pressure_race_lap", help="the setup study to run and report (a shipped "
+         study: str = typer.Option("warmers_and_pressure_race_lap", help="the setup study to run and report (a shipped "
                                    "study's name or a STUDY.yaml)")):
     """Ride the source paper's Pre-Moto3 through its slalom on both lines (tight, path A; wide, path B),
     and on Moto3-size slicks a race stint from warmers (laps of the test circuit at a racer's pace),
     both tires coupled with 16 ribs; write each ride (vehicle, both tires, figure) and print the summary;
-    then run a small setup study (the rear's pressure on a race lap) and write its report."""
+    then run a small setup study (warmers and rear pressure on a race lap) and write its report."""
     from .report import write_report
     from .study import Study
 
