@@ -24,7 +24,10 @@ try:
     from .units import si
 except KeyboardInterrupt:  # Ctrl-C while the libraries load: the one line a run's interrupt gives
     sys.stderr.write("tirelab: interrupted\n")
-    sys.exit(130)
+    sys.stderr.flush()
+    # at once: a library interrupted half-way through its import can make the interpreter's own exit
+    # end by the signal (seen: pandas, under `python -m`), not with the status
+    os._exit(130)
 
 app = typer.Typer(help="tirelab: open multi-physical racing tire model.", no_args_is_help=True,
                   pretty_exceptions_enable=False, add_completion=False)
@@ -563,7 +566,12 @@ def main() -> None:
             raise
         _fail(f"internal error in the core, please report it: {e}", 70)
     if code == 130:
-        _fail("interrupted", 130)
+        # the run has unwound (its writes cleaned, its workers stopped); leave at once: an import or a
+        # library call cut short by the signal can make the interpreter's own exit crash
+        print("tirelab: interrupted", file=sys.stderr)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
     sys.exit(code or 0)
 
 
