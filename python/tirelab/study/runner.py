@@ -7,6 +7,7 @@ batch (designs module).
 
 from __future__ import annotations
 
+import gc
 import json
 import logging
 import math
@@ -164,7 +165,9 @@ class Riders:
             if kind is not None:  # stop at once: what finished is stored, the rest is ridden again on a rerun
                 for p in list(getattr(self._pool, "_processes", {}).values()):
                     p.terminate()
-            self._pool.shutdown(wait=kind is None, cancel_futures=True)
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+            gc.collect()  # the pool's queues and locks released now, not at an exit that may not run them
         if self._client is not None:
             self._client.close()
         if self._cluster is not None:
