@@ -1863,4 +1863,40 @@ mod tests {
             assert!((o.a - a).abs() <= 1e-12 * a && (o.b - b).abs() <= 1e-12 * b, "Fz {fz}: a {} vs {a}, b {} vs {b}", o.a, o.b);
         }
     }
+
+    #[test]
+    fn without_q_fz2_the_mf61_deflection_is_the_load_over_the_stiffness() {
+        // MF 6.1's load law (docs/physics.md, as MFeval has it):
+        // Fz = (1 + Q_V2 (R0 / V0) |omega| - (Q_FCX Fx / FNOMIN)^2 - (Q_FCY Fy / FNOMIN)^2)
+        // (1 + PFZ1 dpi) (Q_FZ1 rho / R0 + Q_FZ2 (rho / R0)^2) FNOMIN, with
+        // Q_FZ1 = sqrt((Cz R0 / FNOMIN)^2 - 4 Q_FZ2). Both samples have Q_FZ2
+        // 20.8 (the quadratic's root); with Q_FZ2 = 0 the law is linear,
+        // Q_FZ1 = Cz R0 / FNOMIN, and rho = Fz / (Cz ext): by hand from the
+        // file and the point's Fx, Fy and omega (checked against MFeval
+        // elsewhere), Rl = R_omega - rho and Cz = Fz / rho, round-off (1e-12).
+        let mut p = MfParams::from_json(include_str!("../../../../tests/data/mfeval/MagicFormula61_Parameters.json")).unwrap();
+        p.q_fz2 = 0.0;
+        let mf = MagicFormula::new(p.clone()).unwrap();
+        let r0 = p.unloaded_radius;
+        for (fz, kappa, alpha, gamma, vx, pressure) in [
+            (1500.0, 0.0, 0.0, 0.0, 10.0, 2.6e5),
+            (6752.0, 0.08, -0.1, 0.05, 30.0, 2.2e5),
+            (12000.0, -0.1, 0.2, -0.03, 20.0, 3.5e5),
+        ] {
+            for alpha_star in [false, true] {
+                let u = MfInput { fz, kappa, alpha, gamma, vx, pressure, omega: None };
+                let o = mf.evaluate(&u, Mode { limits: true, alpha_star });
+                let dpi = (pressure - p.nompres) / p.nompres;
+                let ext = (1.0 + p.q_v2 * (r0 / p.longvl) * o.omega.abs()
+                    - (p.q_fcx * o.fx / p.fnomin).powi(2)
+                    - (p.q_fcy * o.fy / p.fnomin).powi(2))
+                    * (1.0 + p.pfz1 * dpi);
+                let rho = fz / (p.vertical_stiffness * ext);
+                let rl = r0 * (p.q_re0 + p.q_v1 * (o.omega * r0 / p.longvl).powi(2)) - rho;
+                assert!((o.rho - rho).abs() <= 1e-12 * rho, "Fz {fz}: rho {} vs {rho}", o.rho);
+                assert!((o.rl - rl).abs() <= 1e-12 * rl, "Fz {fz}: Rl {} vs {rl}", o.rl);
+                assert!((o.cz - fz / rho).abs() <= 1e-12 * fz / rho, "Fz {fz}: Cz {} vs {}", o.cz, fz / rho);
+            }
+        }
+    }
 }
