@@ -1899,4 +1899,60 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn the_mf62_loaded_radius_solves_its_load_law_where_the_law_is_concave() {
+        // MF 6.2's Rl is the root of its load law Fz(Rl) = Fz, solved to 1e-9
+        // FNOMIN (docs/physics.md). At zero camber the law is (Besselink,
+        // Schmeitz and Pacejka 2010, as MFeval has it) Fz = (1 + Q_V2 (R0 / V0)
+        // |omega| - (Q_FCX Fx / FNOMIN)^2 - ((rho / R0)^Q_FCY2 Q_FCY Fy / FNOMIN)^2)
+        // (1 + PFZ1 dpi) (Q_FZ1 rho / R0 + Q_FZ2 (rho / R0)^2) FNOMIN, rho =
+        // R_omega - Rl, Q_FZ1 = sqrt((Cz R0 / FNOMIN)^2 - 4 Q_FZ2). The sample's
+        // Q_FZ2 (20.8) makes Fz(Rl) convex, and then the false position always
+        // lands on the unloaded side of the root (Fz(x1) < Fz); with Q_FZ2 = -20
+        // it is concave (the load still rising with rho up to the bracket's end
+        // at half the radius) and it lands on the loaded side, so the end at
+        // R_omega is the one the Illinois step must relieve. By hand
+        // from the file and the point's Fx, Fy, omega: |Fz(Rl) - Fz| within
+        // 1e-9 FNOMIN (and 1e-12 Fz of round-off), from 5 N to 1.5 FNOMIN.
+        for q_fz2 in [20.7558, -20.0] {
+            let mut p = MfParams::from_json(include_str!("../../../../tests/data/mfeval/MagicFormula62_Parameters.json")).unwrap();
+            p.q_fz2 = q_fz2;
+            let mf = MagicFormula::new(p.clone()).unwrap();
+            let (r0, f0) = (p.unloaded_radius, p.fnomin);
+            let q_fz1 = ((p.vertical_stiffness * r0 / f0).powi(2) - 4.0 * q_fz2).sqrt();
+            for fz in [5.0, 50.0, 500.0, 3000.0, 6752.0, 10000.0] {
+                for (kappa, alpha, vx, pressure) in [(0.0, 0.0, 10.0, 2.6e5), (0.05, -0.08, 25.0, 2.2e5)] {
+                    let u = MfInput { fz, kappa, alpha, gamma: 0.0, vx, pressure, omega: None };
+                    let o = mf.evaluate(&u, Mode { limits: true, alpha_star: false });
+                    let r_omega = r0 * (p.q_re0 + p.q_v1 * (o.omega * r0 / p.longvl).powi(2));
+                    let rho = r_omega - o.rl;
+                    let dpi = (pressure - p.nompres) / p.nompres;
+                    let law = (1.0 + p.q_v2 * (r0 / p.longvl) * o.omega.abs()
+                        - (p.q_fcx * o.fx / f0).powi(2)
+                        - ((rho / r0).powf(p.q_fcy2) * p.q_fcy * o.fy / f0).powi(2))
+                        * (1.0 + p.pfz1 * dpi)
+                        * (q_fz1 * rho / r0 + q_fz2 * (rho / r0).powi(2))
+                        * f0;
+                    let e = (law - fz).abs();
+                    assert!(e <= 1e-9 * f0 + 1e-12 * fz, "Q_FZ2 {q_fz2}, Fz {fz}, Vx {vx}: Fz(Rl) {law}, off by {e:.2e} N");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn relaxation_starts_in_the_steady_state_of_its_first_input() {
+        // The lag starts where the wheel is (kappa'(0) = kappa(0), alpha'(0) =
+        // alpha(0), a steady-state start): the first step returns its input's
+        // slips whatever it travels, and the next lags from them by
+        // exp(-s / sigma) (s = |Vx| dt = 0.1 m, sigma_x 0.2, sigma_y 0.5 m).
+        let mut r = Relaxation::default();
+        let u0 = MfInput { kappa: 0.08, alpha: -0.06, ..MfInput::at(1500.0, 10.0, 2e5) };
+        let first = r.advance(&u0, 0.01, 0.2, 0.5);
+        assert_eq!((first.kappa, first.alpha), (0.08, -0.06));
+        let next = r.advance(&MfInput { kappa: 0.0, alpha: 0.0, ..u0 }, 0.01, 0.2, 0.5);
+        assert!((next.kappa - 0.08 * (-0.5f64).exp()).abs() < 1e-12, "{}", next.kappa);
+        assert!((next.alpha + 0.06 * (-0.2f64).exp()).abs() < 1e-12, "{}", next.alpha);
+    }
 }
