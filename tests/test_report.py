@@ -94,7 +94,7 @@ def test_the_report_of_a_ridden_study_loads_and_draws_every_plot(tmp_path, brows
         assert _png(tmp_path / "out" / "figures" / name).std() > 0.02, name
 
 
-def test_sobol_and_pareto_plots_are_drawn(tmp_path, browser):
+def test_sobol_and_pareto_plots_are_drawn(tmp_path, browser, monkeypatch):
     """The Sobol indices of a Sobol design and the Pareto front of an
     optimization (stand-in rides of the designs' tests), as bars and
     points in the page, and as PNG figures."""
@@ -126,12 +126,8 @@ def test_sobol_and_pareto_plots_are_drawn(tmp_path, browser):
               f1[-]: minimize
               f2[-]: minimize
         """))
-    original = runner.metric_names
-    runner.metric_names = lambda laps=False: ["f1[-]", "f2[-]", "p[bar]"]
-    try:
-        Study.load(opt).run(tmp_path / "o", workers=2, ride=quadratic_ride)
-    finally:
-        runner.metric_names = original
+    monkeypatch.setattr(runner, "metric_names", lambda laps=False: ["f1[-]", "f2[-]", "p[bar]"])
+    Study.load(opt).run(tmp_path / "o", workers=2, ride=quadratic_ride)
     errors, plots = look(browser, write_report(tmp_path / "o"), tmp_path / "pareto.png")
     assert not errors, errors
     by_id = {p["id"]: p for p in plots}

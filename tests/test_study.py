@@ -81,6 +81,18 @@ def test_a_rerun_rides_only_what_is_missing(tmp_path):
     assert calls == [4]
 
 
+def _started_until_a_run_is_stored(cmd, out, text):
+    """The study command started in its own process group, once it has
+    stored a run (or ended, or 300 s passed)."""
+    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=text)
+    deadline = time.time() + 300
+    while time.time() < deadline and p.poll() is None:
+        if any(out.glob("runs/*.parquet")) and len(Store(out).done()) >= 1:
+            break
+        time.sleep(0.05)
+    return p
+
+
 def test_a_killed_study_resumes_with_what_is_missing(tmp_path):
     """SIGKILL the CLI once a run is stored; the rerun rides only the cases
     the store does not hold whole (counted from its report)."""
@@ -88,12 +100,7 @@ def test_a_killed_study_resumes_with_what_is_missing(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(out), "--workers", "1"]
     study = Study.load(path)
-    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    deadline = time.time() + 300
-    while time.time() < deadline and p.poll() is None:
-        if any(out.glob("runs/*.parquet")) and len(Store(out).done()) >= 1:
-            break
-        time.sleep(0.05)
+    p = _started_until_a_run_is_stored(cmd, out, text=False)
     os.killpg(p.pid, signal.SIGKILL)
     _, err = p.communicate()
     before = {k: Store(out).channels_path(k).stat().st_mtime_ns for k in Store(out).done()}
@@ -113,12 +120,7 @@ def test_ctrl_c_stops_a_study_and_the_rerun_resumes(tmp_path):
     path = write(tmp_path)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tirelab.cli", "study", "run", str(path), "--out", str(out), "--workers", "1"]
-    p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 300
-    while time.time() < deadline and p.poll() is None:
-        if any(out.glob("runs/*.parquet")) and len(Store(out).done()) >= 1:
-            break
-        time.sleep(0.05)
+    p = _started_until_a_run_is_stored(cmd, out, text=True)
     os.killpg(p.pid, signal.SIGINT)
     _, err = p.communicate(timeout=120)
     stored = len(Store(out).done())

@@ -76,16 +76,18 @@ class StudyResults:
         of, or (a study of other metrics, such as a stand-in ride's) its
         first three numeric columns."""
         found = [m for m in HEADLINE if m in self.table and pd.to_numeric(self.table[m], errors="coerce").notna().any()]
-        return found or [c for c in self.table.columns if c not in ("key", "error", "trial", *self.factors)
-                         and not c.endswith("[SI]") and pd.api.types.is_numeric_dtype(self.table[c])
-                         and self.table[c].dtype != bool][:3]
+        return found or [c for c in self._numeric_columns() if c != "trial" and self.table[c].dtype != bool][:3]
+
+    def _numeric_columns(self) -> list[str]:
+        """The table's numeric columns beside its key, error, factors and their SI values."""
+        return [c for c in self.table.columns if c not in ("key", "error", *self.factors)
+                and not c.endswith("[SI]") and pd.api.types.is_numeric_dtype(self.table[c])]
 
     def shown_columns(self) -> list[str]:
         extra = [c for c in ("trial", "feasible", "pareto") if c in self.table]
         metrics = [c for c in SHOWN if c in self.table]
         if not metrics:  # a study of other metrics (a stand-in ride): all its numeric columns
-            metrics = [c for c in self.table.columns if c not in ("key", "error", *self.factors)
-                       and not c.endswith("[SI]") and pd.api.types.is_numeric_dtype(self.table[c])]
+            metrics = self._numeric_columns()
         return ["key", *extra, *self.factors, *metrics, *(["error"] if "error" in self.table else [])]
 
     def chosen(self, runs: list[str] | None = None, most: int = 6) -> list[str]:
