@@ -122,11 +122,16 @@ def thermal(
     dt: Optional[str] = typer.Option(None, help="time step, e.g. '50 ms' (default 0.1 s averaged, 0.01 s rotating)"),
     initial_temperature: Optional[str] = typer.Option(None, help="start temperature, e.g. '80 degC' (default: air)"),
     figures: bool = typer.Option(True, help="write PNG figures"),
+    profile: Optional[str] = typer.Option(None, help="TELEMETRY is a logger file (.csv export, .ld): its channel "
+                                          "profile (aim, motec, 2d, tirelab or a YAML file)"),
+    wheel: Wheel = typer.Option(Wheel.rear, help="with --profile: the tire the log's inputs are estimated for"),
+    bike: Optional[str] = typer.Option(None, help="with --profile: the bike whose mass, geometry and other tire "
+                                       "the estimate takes (default: a point-mass Pre-Moto3)"),
 ):
     """Run the layered thermal model of TIRE on TELEMETRY."""
     _out_folder(out_dir)
     t = Tire.load(tire)
-    tel = Telemetry.read(telemetry)
+    tel = Telemetry.read(telemetry) if profile is None else _logged(telemetry, profile, wheel, t, bike)
     with _options(ribs="--ribs", sectors="--sectors", dt="--dt"):
         result = simulate_thermal(t, tel, ribs=ribs, sectors=sectors, dt=_quantity(dt, "s", "--dt", positive=True),
                                   initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature"),
@@ -134,6 +139,97 @@ def thermal(
     result.write(out_dir, figures=figures)
     _print_summary({t.name: result.summary()})
     out.print(f"results in {out_dir}/")
+
+
+def _logged(path: Path, profile: str, wheel: Wheel, tire: Tire, bike: Optional[str], **mapping) -> Telemetry:
+    """One tire's inputs estimated from a logger file (quasi-steady, `tirelab.loggers`)."""
+    from . import loggers
+    from . import maneuvers as qs
+
+    if wheel is Wheel.both:
+        raise TirelabError("option --wheel: with --profile, front or rear (the tire given with --tire)")
+    b = None
+    if bike is not None:
+        from .vehicle import Bike
+
+        b = Bike.load(bike)
+    tires = dict(b.tires) if b is not None else qs._default_tires(None)
+    tires[wheel.value] = tire
+    return loggers.tire_inputs(loggers.read(path), profile, bike=b, tires=tires, **mapping)[wheel.value]
+
+
+class Method(str, Enum):
+    estimate = "estimate"
+    ride = "ride"
+
+
+@app.command("import")
+def import_command(
+    log_file: Path = typer.Argument(..., help="logger file: a CSV export (MoTeC i2, AiM Race Studio, 2D) or a MoTeC .ld"),
+    profile: str = typer.Option(..., help="channel profile: aim, motec, 2d, tirelab, or a profile YAML"),
+    bike: Optional[str] = typer.Option(None, help="shipped bike name or bike YAML (needed by --method ride; the "
+                                       "estimate takes its mass, geometry and tires)"),
+    method: Method = typer.Option(Method.estimate, help="estimate: quasi-steady point-mass bike; ride: the multibody "
+                                  "bike and rider replay the logged speed and lean"),
+    out_dir: Path = typer.Option(Path("import-out"), "--out", help="folder for the tire inputs and results"),
+    start: Optional[str] = typer.Option(None, help="use the log from this time, e.g. '12 s'"),
+    end: Optional[str] = typer.Option(None, help="use the log up to this time"),
+    max_gap: str = typer.Option("0.5 s", help="longest gap in a channel filled by interpolation"),
+    t_air: str = typer.Option("25 degC", help="air temperature, where the log has none"),
+    t_track: str = typer.Option("35 degC", help="track temperature, where the log has none"),
+    encoding: Optional[str] = typer.Option(None, help="a CSV export's text encoding, if not found by itself"),
+    figures: bool = typer.Option(True, help="write PNG figures"),
+):
+    """Read LOG_FILE, map its channels with PROFILE, derive both tires' inputs and run both tires
+    coupled (Magic Formula, grip and pressure from the thermal state); write front_inputs.csv,
+    rear_inputs.csv and each tire's results (estimate), or the ride (ride)."""
+    from . import loggers
+    from .loggers import estimate
+
+    _out_folder(out_dir)
+    mapping = dict(start=_quantity(start, "s", "--start"), end=_quantity(end, "s", "--end"),
+                   max_gap=_quantity(max_gap, "s", "--max-gap", positive=True))
+    ta, tt = _quantity(t_air, "K", "--t-air", True), _quantity(t_track, "K", "--t-track", True)
+    log = loggers.read(log_file, encoding=encoding)
+    mapped = loggers.map_channels(log, profile, **mapping)
+    out.print(f"{log.source}: {log.format}, {len(log.channels)} channels; profile {mapped.match.profile.name}:")
+    from rich.markup import escape
+
+    for line in mapped.match.describe():
+        if "missing" not in line or line.split()[0] in ("speed", "lean", "lateral_acceleration", "yaw_rate"):
+            out.print(f"  {escape(line)}")
+    for line in mapped.gap_report():
+        out.print(f"  gap filled: {escape(line)}")
+    b = None
+    if bike is not None:
+        from .vehicle import Bike
+
+        b = Bike.load(bike)
+    if method is Method.ride:
+        if b is None:
+            raise TirelabError("option --bike: --method ride needs the bike that replays the log")
+        from .vehicle import maneuvers as mv
+
+        m = mv.replay(estimate.trace(mapped), bike=b)
+        result = _ride_with_progress(b, m, t_air=ta, t_track=tt)
+        result.write(out_dir)
+        _print_ride({f"{b.name} replay of {log_file.name}": result.summary()})
+        out.print(f"results in {out_dir}/")
+        return
+    from .coupled import simulate_tire
+
+    inputs = estimate.quasi_steady(mapped, bike=b, t_air=ta, t_track=tt)
+    tires = dict(b.tires) if b is not None else None
+    if tires is None:
+        from . import maneuvers as qs
+
+        tires = qs._default_tires(None)
+    results = {end: simulate_tire(tires[end], inputs[end], mechanics="mf", coupled=True) for end in ("front", "rear")}
+    for end in ("front", "rear"):
+        inputs[end].write(out_dir / f"{end}_inputs.csv")
+        results[end].write(out_dir / end, figures=figures)
+    _print_summary({f"{end} ({tires[end].name})": results[end].summary() for end in ("front", "rear")})
+    out.print(f"tire inputs and results in {out_dir}/ (front_inputs.csv, rear_inputs.csv, front/, rear/)")
 
 
 @tires_app.command("list")
@@ -274,14 +370,20 @@ def mechanics_run(
     ribs: Optional[int] = typer.Option(None, help="lateral ribs (1-16; default: the tire's)"),
     initial_temperature: Optional[str] = typer.Option(None, help="start temperature, e.g. '80 degC' (default: air)"),
     figures: bool = typer.Option(True, help="write PNG figures"),
+    profile: Optional[str] = typer.Option(None, help="KINEMATICS is a logger file (.csv export, .ld): its channel "
+                                          "profile (aim, motec, 2d, tirelab or a YAML file)"),
+    wheel: Wheel = typer.Option(Wheel.rear, help="with --profile: the tire the log's inputs are estimated for"),
+    bike: Optional[str] = typer.Option(None, help="with --profile: the bike whose mass, geometry and other tire "
+                                       "the estimate takes (default: a point-mass Pre-Moto3)"),
 ):
     """Forces and temperatures of TIRE from KINEMATICS (mechanics + thermal model)."""
     from .coupled import simulate_tire
 
     _out_folder(out_dir)
     t = Tire.load(tire)
+    kin = Telemetry.read(kinematics, kinematics=True) if profile is None else _logged(kinematics, profile, wheel, t, bike)
     with _options(ribs="--ribs"):
-        result = simulate_tire(t, Telemetry.read(kinematics, kinematics=True), mechanics="brush" if brush else "mf",
+        result = simulate_tire(t, kin, mechanics="brush" if brush else "mf",
                                coupled=coupled, ribs=ribs,
                                initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature"),
                                progress=sys.stderr.isatty())

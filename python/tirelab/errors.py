@@ -14,6 +14,10 @@ class TelemetryError(TirelabError):
     """A telemetry file or frame that cannot be used as model input."""
 
 
+class LoggerError(TirelabError):
+    """A data-logger file, channel profile or logged channel that cannot be used."""
+
+
 class FootprintError(TirelabError):
     """A measured contact-patch map that is malformed or inconsistent."""
 

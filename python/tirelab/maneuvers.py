@@ -65,6 +65,19 @@ class Motorcycle:
     def mass(self) -> float:
         return self.bike_mass + self.rider_mass
 
+    @classmethod
+    def of_bike(cls, bike) -> "Motorcycle":
+        """The point mass of a bike file (`tirelab.vehicle.Bike`): its and its
+        rider's mass and centre of mass, wheelbase, drag area and brake split;
+        the rolling resistance the default's."""
+        com = bike.centre_of_mass
+        aero, brakes = bike.spec.aero, bike.spec.brakes
+        rider = bike.spec.rider.mass if bike.spec.rider is not None else 0.0
+        return cls(bike_mass=bike.mass - rider, rider_mass=rider, wheelbase=bike.wheelbase,
+                   cg_to_rear_axle=float(com[0] - bike.side_view.rear_axle[0]), cg_height=float(com[1]),
+                   drag_area=aero.drag_area if aero is not None else cls.drag_area,
+                   brake_front_share=brakes.front_share if brakes is not None else cls.brake_front_share)
+
 
 @dataclass(frozen=True)
 class Conditions:
@@ -137,10 +150,17 @@ def _path_kinematics(x_path, y_path, speed: np.ndarray, rate: float, duration: f
     return t, v, v * v * kappa, a_x
 
 
-def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x, cond: Conditions) -> dict[str, Telemetry]:
+def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x, cond: Conditions, *,
+                       camber: np.ndarray | None = None, slips: str = "linear", t_air=None, t_track=None,
+                       source: str = "generated") -> dict[str, Telemetry]:
+    """Both tires' telemetry for the motion (t, v, a_y, a_x). `camber` the
+    bike's lean if known (default the point mass's, -atan(a_y / g)); `slips`
+    "linear" (the linear tire) or "mf" (the slips at which the tire's Magic
+    Formula gives these forces, `mf_slips`); `t_air`, `t_track` arrays
+    instead of the conditions' constants."""
     m, p = bike.mass, bike.wheelbase
-    lean = np.arctan2(a_y, G)  # positive: leaning left (left turn)
-    camber = -lean  # ISO: positive camber = wheel top to the right
+    if camber is None:
+        camber = -np.arctan2(a_y, G)  # ISO: positive camber = wheel top to the right (right turn)
     transfer = m * a_x * bike.cg_height / p
     fz = {
         "front": m * G * bike.cg_to_rear_axle / p - transfer,
@@ -160,14 +180,65 @@ def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x,
         with np.errstate(divide="ignore", invalid="ignore"):
             alpha = np.where(load > 0, -(fy / np.where(load > 0, load, 1.0) + lin.k_gamma * camber) / lin.k_alpha, 0.0)
             kappa = np.where(load > 0, fx[wheel] / np.where(load > 0, load, 1.0) / lin.k_kappa, 0.0)
+        fx_w = np.where(load > 0, fx[wheel], 0.0)
+        if slips == "mf" and tire.spec.mechanics is not None:
+            kappa, alpha = mf_slips(tire, load, fx_w, fy, camber, v, kappa, alpha)
         df = pd.DataFrame({
-            "t": t, "Fz": fz[wheel], "Fx": np.where(load > 0, fx[wheel], 0.0), "Fy": fy,
+            "t": t, "Fz": fz[wheel], "Fx": fx_w, "Fy": fy,
             "vx": v, "slip_ratio": kappa, "slip_angle": alpha,
             "omega": wheel_spin(tire, load, v, kappa, camber), "camber": camber,
-            "T_air": np.full_like(t, cond.t_air), "T_track": np.full_like(t, cond.t_track),
+            "T_air": np.full_like(t, cond.t_air) if t_air is None else t_air,
+            "T_track": np.full_like(t, cond.t_track) if t_track is None else t_track,
         })
-        out[wheel] = Telemetry.from_dataframe(df, units=SI_UNITS, source=f"<generated {wheel}>")
+        out[wheel] = Telemetry.from_dataframe(df, units=SI_UNITS, source=f"<{source} {wheel}>")
     return out
+
+
+#: The slip solve: Newton steps at most this large (rad, and unit slip),
+#: the slips held within these bounds, and the force residual that ends it (N).
+MAX_SLIP_STEP = 0.02
+SLIP_BOUNDS = (0.35, 0.5)
+SLIP_TOLERANCE = 1e-6
+
+
+def mf_slips(tire: Tire, fz, fx, fy, camber, vx, kappa0, alpha0, iterations: int = 60):
+    """The slip ratio and slip angle at which the tire's Magic Formula (at
+    its inflation pressure, nominal grip, steady state) gives Fx and Fy at
+    the load, camber and speed of each row: Newton's method on each slip
+    against its own force (the cross terms of combined slip left to the
+    iteration), from the linear tire's slips. A row whose force is beyond
+    the tire's peak ends at the slip of the largest force it reaches (the
+    Newton step is taken only while the force still grows with the slip)."""
+    from .magic_formula import MagicFormula
+
+    mf = MagicFormula.of_tire(tire)
+    p = tire.spec.inflation.pressure
+    fz, fx, fy, camber, vx = (np.asarray(a, dtype=float) for a in (fz, fx, fy, camber, vx))
+    kappa = np.clip(np.asarray(kappa0, dtype=float).copy(), -SLIP_BOUNDS[1], SLIP_BOUNDS[1])
+    alpha = np.clip(np.asarray(alpha0, dtype=float).copy(), -SLIP_BOUNDS[0], SLIP_BOUNDS[0])
+    loaded = fz > 0
+    speed = np.maximum(np.abs(vx), 0.1)
+    h = 1e-6
+
+    def forces(k, a):
+        f = mf.forces(fz=fz, kappa=k, alpha=a, gamma=camber, vx=speed, pressure=p, limits=False)
+        return f[0], f[1]
+
+    for _ in range(iterations):
+        gx, gy = forces(kappa, alpha)
+        rx, ry = gx - fx, gy - fy
+        if np.all(~loaded | ((np.abs(rx) < SLIP_TOLERANCE * np.maximum(fz, 1)) & (np.abs(ry) < SLIP_TOLERANCE * np.maximum(fz, 1)))):
+            break
+        dx = (forces(kappa + h, alpha)[0] - gx) / h
+        dy = (forces(kappa, alpha + h)[1] - gy) / h
+        # Fx rises with kappa and Fy falls with alpha (ISO) below the peak; past it, back towards it.
+        flat = 1e-3 * np.maximum(fz, 1.0)
+        past_x, past_y = dx <= flat, dy >= -flat
+        sx = np.where(past_x, -np.sign(kappa) * 0.25 * MAX_SLIP_STEP, -rx / np.where(past_x, 1.0, dx))
+        sy = np.where(past_y, -np.sign(alpha) * 0.25 * MAX_SLIP_STEP, -ry / np.where(past_y, -1.0, dy))
+        kappa = np.clip(kappa + np.clip(sx, -MAX_SLIP_STEP, MAX_SLIP_STEP), -SLIP_BOUNDS[1], SLIP_BOUNDS[1])
+        alpha = np.clip(alpha + np.clip(sy, -MAX_SLIP_STEP, MAX_SLIP_STEP), -SLIP_BOUNDS[0], SLIP_BOUNDS[0])
+    return np.where(loaded, kappa, 0.0), np.where(loaded, alpha, 0.0)
 
 
 def wheel_spin(tire: Tire, fz, vx, kappa, camber) -> np.ndarray:

@@ -425,15 +425,28 @@ def lap(track="test_circuit", *, laps: int = 1, line: str | None = None, margin:
                     description=f"{length:.0f} m a lap on the {line} line, {v.min():.1f} to {v.max():.1f} m/s")
 
 
-def replay(trace, *, lead_in: Quantity = "20 m") -> Maneuver:
+def lean_acceleration(lean, crown_radius: float = 0.0, cg_height: float = 1.0):
+    """The lateral acceleration (m/s^2, positive left, ISO) that a lean
+    (rad, positive right) holds in a steady turn: the resultant of gravity
+    and the centripetal force passes through the contact point, which a
+    crown of radius rho moves in by rho sin(lean): a_y = -g (h - rho)
+    sin(lean) / (rho + (h - rho) cos(lean)), h the centre of mass's height
+    upright; rho = 0 is the thin wheel's -g tan(lean). The rider's lean-in
+    and the wheels' gyroscopic moment are left out (docs/physics.md)."""
+    arm = cg_height - crown_radius
+    return -G * arm * np.sin(lean) / (crown_radius + arm * np.cos(lean))
+
+
+def replay(trace, *, lead_in: Quantity = "20 m", bike=None) -> Maneuver:
     """A line and speed that reproduce a measured speed and lean-angle trace
     (a CSV with `t[s]`, `speed[...]`, `lean[...]`, units in the header, or a
     DataFrame of t, speed, lean in SI): the path's curvature is the one that
-    lean holds in a steady turn, `k = g tan(lean) / v^2` (lean positive to
-    the right turns right; the crown's offset and the wheels' gyroscopic
-    moment are left out, a fraction of a degree: docs/validation.md), laid
-    out along the distance the speed covers; the rider then rides it,
-    leaning as the trace did."""
+    lean holds in a steady turn, `k = a_y / v^2` (`lean_acceleration`; lean
+    positive to the right turns right), with the crown of the bike's tires
+    and its centre of mass when `bike` is given (a `Bike`; the thin wheel's
+    g tan(lean) otherwise, 10 % more curvature at 45 deg on Moto3-size
+    tires: docs/validation.md), laid out along the distance the speed
+    covers; the rider then rides it, leaning as the trace did."""
     import pandas as pd
 
     if isinstance(trace, pd.DataFrame):
@@ -459,7 +472,11 @@ def replay(trace, *, lead_in: Quantity = "20 m") -> Maneuver:
     grid = np.arange(0.0, s[-1] + lead, DS)
     along = np.clip(grid - lead, 0.0, s[-1])
     speed = np.interp(along, s, v)
-    kappa = -G * np.tan(np.interp(along, s, lean)) / speed ** 2
+    crown, height = 0.0, 1.0
+    if bike is not None:
+        crown = 0.5 * sum(bike.tires[end].spec.geometry.crown_radius for end in ("front", "rear"))
+        height = float(bike.centre_of_mass[1])
+    kappa = lean_acceleration(np.interp(along, s, lean), crown, height) / speed ** 2
     kappa[grid < lead] = 0.0
     x, y = _from_curvature(kappa)
     return Maneuver("replay", x, y, speed, description=f"{t[-1] - t[0]:.1f} s of trace, {s[-1]:.0f} m")

@@ -1,0 +1,228 @@
+"""The CSV (and text) exports of logger software: MoTeC i2, AiM Race
+Studio, 2D Analyzer and plain tables. What is found, not assumed: the
+encoding (BOM, UTF-16, UTF-8, else Windows-1252), the delimiter (tab,
+semicolon, bar or comma: the one that splits the data rows evenly), the
+decimal mark (a comma when the delimiter is not one and the numbers carry
+it), the metadata lines above the table (`"Venue","Mugello"`), the header
+row, and a units row under it or units in the header (`Speed [km/h]`,
+`Speed (km/h)`). Blank cells are missing values (NaN)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import LoggerError
+from .log import Log, channel, check_times, si_of
+
+DELIMITERS = ("\t", ";", "|", ",")
+_NUMBER = re.compile(r"^[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?$")
+_COMMA_DECIMAL = re.compile(r"^[+-]?\d*,\d+([eE][+-]?\d+)?$")
+_CLOCK = re.compile(r"^(\d+):(\d{1,2}(?:[.,]\d*)?)$|^(\d+):(\d{1,2}):(\d{1,2}(?:[.,]\d*)?)$")
+_UNIT_IN_LABEL = re.compile(r"^(.*?)\s*[\[(]([^\[\]()]*)[\])]\s*$")
+TIME_NAMES = {"time", "t", "zeit", "timestamp", "times", "elapsedtime", "sessiontime", "temps"}
+#: Formats named by the first metadata line's value.
+FORMATS = {"motec csv file": "motec-csv", "aim csv file": "aim-csv"}
+
+
+def decode(data: bytes, where: str, encoding: str | None = None) -> str:
+    if encoding:
+        try:
+            return data.decode(encoding)
+        except (LookupError, UnicodeDecodeError) as e:
+            raise LoggerError(f"{where}: cannot decode as {encoding}: {e}") from None
+    for bom, enc in ((b"\xef\xbb\xbf", "utf-8-sig"), (b"\xff\xfe", "utf-16"), (b"\xfe\xff", "utf-16")):
+        if data.startswith(bom):
+            return data.decode(enc, errors="replace")
+    head = data[:4096]
+    if head.count(b"\x00") > len(head) // 4:  # UTF-16 without a BOM: every other byte of ASCII is 0
+        return data.decode("utf-16-le" if head[1:2] == b"\x00" else "utf-16-be", errors="replace")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("cp1252", errors="replace")
+
+
+def _rows(text: str, delimiter: str) -> list[tuple[int, list[str]]]:
+    """(line number, fields) of each non-blank line."""
+    out = []
+    for n, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        fields = next(csv.reader(io.StringIO(line), delimiter=delimiter, skipinitialspace=True), [])
+        fields = [f.strip() for f in fields]
+        if any(fields):
+            out.append((n, fields))
+    return out
+
+
+def _delimiter(text: str, where: str) -> str:
+    """The delimiter that splits the last rows (the data) into one same count of 2 or more fields."""
+    lines = [ln for ln in text.splitlines() if ln.strip()][-40:]
+    if not lines:
+        raise LoggerError(f"{where}: the file is empty")
+    for d in DELIMITERS:
+        counts = [len(next(csv.reader(io.StringIO(ln), delimiter=d), [])) for ln in lines]
+        # the last line may be cut short (a truncated file): judged on the others
+        body = counts[:-1] if len(counts) > 2 else counts
+        if min(body) >= 2 and len(set(body)) == 1:
+            return d
+    raise LoggerError(f"{where}: no delimiter (tab, ';', '|', ',') splits the last rows into equal columns: "
+                      "not a logger CSV export")
+
+
+def _number(text: str, comma: bool) -> float:
+    if comma:
+        text = text.replace(",", ".")
+    return float(text)
+
+
+def _is_numeric_row(fields: list[str]) -> bool:
+    first = fields[0]
+    return bool(_NUMBER.match(first) or _CLOCK.match(first))
+
+
+def _looks_like_units(fields: list[str]) -> bool:
+    cells = [f for f in fields if f]
+    return bool(cells) and all(si_of(f) is not None or len(f) <= 6 for f in cells) \
+        and sum(si_of(f) is not None for f in cells) >= max(1, len(cells) // 2)
+
+
+def _clock(text: str, comma: bool) -> float:
+    """`m:ss.sss` or `h:mm:ss.sss` -> seconds."""
+    m = _CLOCK.match(text)
+    if m.group(1) is not None:
+        return 60 * int(m.group(1)) + _number(m.group(2), comma)
+    return 3600 * int(m.group(3)) + 60 * int(m.group(4)) + _number(m.group(5), comma)
+
+
+def read(path: str | Path, encoding: str | None = None) -> Log:
+    path = Path(path)
+    where = str(path)
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise LoggerError(f"{where}: cannot read: {e.strerror or e}") from None
+    text = decode(data, where, encoding)
+    delimiter = _delimiter(text, where)
+    rows = _rows(text, delimiter)
+    n = len(rows[-2][1]) if len(rows) > 2 else len(rows[-1][1])
+    # The table: the numeric rows at the end; above them the header (and a units row).
+    first = len(rows)
+    while first > 0 and _is_numeric_row(rows[first - 1][1]):
+        first -= 1
+    data_rows = rows[first:]
+    if len(data_rows) < 2:
+        raise LoggerError(f"{where}: fewer than two rows of numbers under a header")
+    above = rows[:first]
+    if not above:
+        raise LoggerError(f"{where}: no header row above the numbers")
+    units: list[str] | None = None
+    if len(above) >= 2 and len(above[-1][1]) == n and len(above[-2][1]) == n and _looks_like_units(above[-1][1]):
+        header_line, header = above[-2]
+        units = list(above[-1][1])
+        meta_rows = above[:-2]
+    else:
+        header_line, header = above[-1]
+        meta_rows = above[:-1]
+    if len(header) != n:
+        raise LoggerError(f"{where}: the header (line {header_line}) has {len(header)} fields, the data {n}")
+    names, label_units = [], []
+    for i, h in enumerate(header):
+        m = _UNIT_IN_LABEL.match(h)
+        if m and units is None and si_of(m.group(2)) is not None:
+            names.append(m.group(1).strip())
+            label_units.append(m.group(2).strip())
+        else:
+            names.append(h or f"column {i + 1}")
+            label_units.append("")
+    units = units if units is not None else label_units
+    names = _unique(names)
+    metadata = {}
+    for _, fields in meta_rows:
+        key = fields[0].rstrip(":").strip()
+        value = ", ".join(f for f in fields[1:] if f)
+        if key:
+            metadata[key] = value
+    for line, fields in data_rows:
+        if len(fields) != n:
+            cut = " (the file looks cut short)" if line == data_rows[-1][0] else ""
+            raise LoggerError(f"{where}: line {line}: {len(fields)} fields, the header has {n}{cut}")
+    cells = [fields for _, fields in data_rows]
+    comma = delimiter != "," and any(_COMMA_DECIMAL.match(c) for row in cells[:50] for c in row)
+    lines = [line for line, _ in data_rows]
+    time_col = next((i for i, name in enumerate(names) if re.sub(r"[\s_]", "", name).casefold() in TIME_NAMES), None)
+    if time_col is None:
+        rate = _sample_rate(metadata)
+        if rate is None:
+            raise LoggerError(f"{where}: no time column (one named Time, t or Zeit) and no sample rate in the metadata")
+        t = np.arange(len(cells)) / rate
+    else:
+        unit = units[time_col] or "s"
+        t = np.empty(len(cells))
+        for r, row in enumerate(cells):
+            cell = row[time_col]
+            try:
+                t[r] = _clock(cell, comma) if _CLOCK.match(cell) else _number(cell, comma)
+            except (ValueError, AttributeError):
+                raise LoggerError(f"{where}: column '{names[time_col]}', line {lines[r]}: "
+                                  f"time is not a number: {cell!r}") from None
+        known = si_of(unit)
+        if known is None or known[0] != "s":
+            raise LoggerError(f"{where}: column '{names[time_col]}': unit '{unit}' is not a unit of time")
+        t = t * known[1]
+    check_times(t, where, line_of=lambda r: lines[r])
+    channels, skipped = {}, []
+    for i, name in enumerate(names):
+        if i == time_col:
+            continue
+        values = np.full(len(cells), np.nan)
+        texts = []
+        for r, row in enumerate(cells):
+            cell = row[i]
+            if not cell:
+                continue
+            try:
+                values[r] = _number(cell, comma)
+            except ValueError:
+                texts.append(r)
+        if texts and len(texts) == sum(1 for row in cells if row[i]):
+            skipped.append(name)  # a text column (lap names, markers): not a channel
+            continue
+        if texts:
+            r = texts[0]
+            raise LoggerError(f"{where}: channel '{name}', line {lines[r]}: not a number: {cells[r][i]!r}")
+        channels[name] = channel(name, t, values, units[i], where)
+    declared = next((v for k, v in metadata.items() if k.casefold() == "format"), "")
+    fmt = FORMATS.get(declared.casefold(), "csv")
+    if skipped:
+        metadata["skipped text columns"] = ", ".join(skipped)
+    return Log(where, fmt, channels, metadata)
+
+
+def _sample_rate(metadata: dict[str, str]) -> float | None:
+    for key, value in metadata.items():
+        if key.casefold() in ("sample rate", "samplerate", "sample rate [hz]", "frequency"):
+            try:
+                rate = float(value.split(",")[0].split()[0])
+            except (ValueError, IndexError):
+                return None
+            return rate if rate > 0 else None
+    return None
+
+
+def _unique(names: list[str]) -> list[str]:
+    seen: dict[str, int] = {}
+    out = []
+    for name in names:
+        if name in seen:
+            seen[name] += 1
+            out.append(f"{name} ({seen[name]})")
+        else:
+            seen[name] = 1
+            out.append(name)
+    return out
