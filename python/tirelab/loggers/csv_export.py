@@ -144,10 +144,15 @@ def read(path: str | Path, encoding: str | None = None) -> Log:
     names = _unique(names)
     metadata = {}
     for _, fields in meta_rows:
-        key = fields[0].rstrip(":").strip()
-        value = ", ".join(f for f in fields[1:] if f)
-        if key:
-            metadata[key] = value
+        # key, value(s) and unit, and a second such group after an empty cell (MoTeC's two columns)
+        group: list[str] = []
+        for f in [*fields, ""]:
+            if f:
+                group.append(f)
+                continue
+            if group:
+                metadata.setdefault(group[0].rstrip(":").strip(), " ".join(group[1:]))
+            group = []
     for line, fields in data_rows:
         if len(fields) != n:
             cut = " (the file looks cut short)" if line == data_rows[-1][0] else ""
