@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.tirelab-installed
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 
-.PHONY: demo test bench clean
+.PHONY: demo test bench clean fmu
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -16,13 +16,21 @@ $(PY):
 $(STAMP): $(PY) $(SOURCES)
 	$(PY) -m pip install --quiet "maturin>=1.5,<2"
 	PIP_QUIET=1 VIRTUAL_ENV=$(abspath $(VENV)) PATH=$(abspath $(VENV))/bin:$$PATH $(VENV)/bin/maturin develop --release --quiet --extras test
+	$(MAKE) --no-print-directory fmu
 	touch $(STAMP)
+
+# The FMU's native library (crates/tirelab-fmu), where `tirelab fmu export` takes it from.
+FMU_LIB := python/tirelab/data/fmu/tirelab_tire.so
+fmu:
+	cargo build --release --quiet -p tirelab-fmu
+	mkdir -p $(dir $(FMU_LIB))
+	cp target/release/libtirelab_fmu.so $(FMU_LIB)
 
 demo: $(STAMP)
 	$(VENV)/bin/tirelab demo --out demo-out
 
 test: $(STAMP)
-	cargo test --quiet -p tirelab-core
+	cargo test --quiet -p tirelab-core -p tirelab-fmu
 	$(PY) -m pytest -q
 
 bench: $(STAMP)

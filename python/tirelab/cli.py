@@ -38,6 +38,8 @@ mechanics_app = typer.Typer(help="Tire mechanics: Magic Formula curves, mechanic
                             no_args_is_help=True)
 app.add_typer(telemetry_app, name="telemetry")
 app.add_typer(mechanics_app, name="mechanics")
+fmu_app = typer.Typer(help="The coupled tire as an FMI 3.0 co-simulation FMU.", no_args_is_help=True)
+app.add_typer(fmu_app, name="fmu")
 study_app = typer.Typer(help="Setup studies: factors over a base ride, run into a store that resumes.",
                         no_args_is_help=True)
 app.add_typer(study_app, name="study")
@@ -230,6 +232,29 @@ def import_command(
         results[end].write(out_dir / end, figures=figures)
     _print_summary({f"{end} ({tires[end].name})": results[end].summary() for end in ("front", "rear")})
     out.print(f"tire inputs and results in {out_dir}/ (front_inputs.csv, rear_inputs.csv, front/, rear/)")
+
+
+@fmu_app.command("export")
+def fmu_export(
+    out_file: Path = typer.Argument(..., help="the FMU to write (.fmu)"),
+    tire: str = typer.Option(..., "--tire", help="shipped tire name or YAML file"),
+    brush: bool = typer.Option(False, "--brush", help="brush model instead of the Magic Formula"),
+    coupled: bool = typer.Option(True, help="grip and pressure follow the thermal state"),
+    ribs: Optional[int] = typer.Option(None, help="lateral ribs (1-16; default: the tire's)"),
+    dt: Optional[str] = typer.Option(None, help="thermal step, e.g. '0.1 s'"),
+    initial_temperature: str = typer.Option("20 degC", help="start temperature (an FMU parameter too)"),
+):
+    """Write OUT_FILE, an FMI 3.0 co-simulation FMU of TIRE (native library, no Python inside): inputs the
+    wheel state (Fz vx slip_ratio slip_angle camber T_air T_track), outputs forces, moments, spin,
+    powers, grip, pressure, patch and layer temperatures; parameters initial temperatures, inflation
+    pressure, mechanics step, road grip."""
+    from . import fmu
+
+    with _options(ribs="--ribs", dt="--dt"):
+        path = fmu.export(Tire.load(tire), out_file, mechanics="brush" if brush else "mf", coupled=coupled, ribs=ribs,
+                          dt=_quantity(dt, "s", "--dt", positive=True),
+                          initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature", True))
+    out.print(f"{path}: FMI 3.0 co-simulation, model identifier {fmu.MODEL_IDENTIFIER}, {fmu.PLATFORM}")
 
 
 @tires_app.command("list")
