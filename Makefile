@@ -38,6 +38,7 @@ bench: $(STAMP)
 	cd benchmarks && ../$(PY) mechanics_bench.py
 	$(PY) benchmarks/ride_bench.py
 	$(PY) benchmarks/study_bench.py 40
+	$(PY) benchmarks/fmu_bench.py
 
 clean:
 	rm -rf $(VENV) target demo-out
