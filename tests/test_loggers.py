@@ -346,3 +346,46 @@ def test_import_writes_both_tires_inputs_and_results(tmp_path):
                         str(tmp_path / "nothing")], capture_output=True, text=True)
     assert r.returncode == 2 and "looks flipped" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "nothing").exists()
+
+
+# -- AiM .xrk / .xrz through libxrk -------------------------------------------------------------------
+def test_an_xrk_file_becomes_a_log_through_libxrks_channel_tables(tmp_path, monkeypatch):
+    """libxrk parses the binary (no .xrk can be shipped or written here: the
+    format is AiM's, undescribed, and libxrk has no writer); what tirelab
+    does with libxrk's result is checked on a `LogFile` of libxrk's own
+    types: channel tables of timecodes (ms) and values, units in the field
+    metadata (`ChannelMetadata`), each channel at its own rate."""
+    libxrk = pytest.importorskip("libxrk")
+    import pyarrow as pa
+
+    def table(name, ms, values, units):
+        field = pa.field(name, pa.float32()).with_metadata(libxrk.ChannelMetadata(units=units).to_field_metadata())
+        return pa.table({"timecodes": pa.array(ms, pa.int64()), name: pa.array(values, pa.float32())},
+                        schema=pa.schema([pa.field("timecodes", pa.int64()), field]))
+
+    ms20, ms100 = np.arange(0, 10_000, 50), np.arange(0, 10_000, 10)
+    fake = libxrk.LogFile(channels={"GPS Speed": table("GPS Speed", ms20, 20 + ms20 / 1000, "m/s"),
+                                    "LateralAcc": table("LateralAcc", ms100, np.sin(ms100 / 1000), "G"),
+                                    "WT": table("WT", ms20, np.full(len(ms20), 80.0), "C")},
+                          laps=pa.table({"num": [1]}), metadata={"Driver": "CMD", "Venue": "Fuji", "Log Date": ""},
+                          file_name="x.xrk")
+    path = tmp_path / "session.xrk"
+    path.write_bytes(b"stand-in")
+    monkeypatch.setattr(libxrk, "aim_xrk", lambda p: fake)
+    log = loggers.read(path)
+    assert log.format == "aim-xrk" and log.names == ["GPS Speed", "LateralAcc", "WT"]
+    assert log.metadata == {"Driver": "CMD", "Venue": "Fuji"}
+    assert log["GPS Speed"].rate == pytest.approx(20) and log["LateralAcc"].rate == pytest.approx(100)
+    assert np.allclose(log["GPS Speed"].values, (20 + ms20 / 1000).astype(np.float32))
+    assert np.allclose(log["LateralAcc"].values, np.sin(ms100 / 1000).astype(np.float32) * G0)
+    assert log["WT"].unit == "K" and np.allclose(log["WT"].values, 353.15)
+    assert log["LateralAcc"].t[1] == pytest.approx(0.01)
+
+
+def test_a_corrupt_xrk_file_is_one_line(tmp_path):
+    pytest.importorskip("libxrk")
+    path = tmp_path / "bad.xrk"
+    path.write_bytes(bytes(range(256)) * 8)
+    with pytest.raises(LoggerError, match="no channels: not an AiM .xrk/.xrz file, or an empty one") as e:
+        loggers.read(path)
+    assert str(path) in str(e.value) and "\n" not in str(e.value)
