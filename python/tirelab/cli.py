@@ -173,6 +173,8 @@ def import_command(
                                        "estimate takes its mass, geometry and tires)"),
     method: Method = typer.Option(Method.estimate, help="estimate: quasi-steady point-mass bike; ride: the multibody "
                                   "bike and rider replay the logged speed and lean"),
+    gps: bool = typer.Option(False, "--gps", help="with --method ride: follow the GPS path at the logged speed "
+                             "instead of the line the lean holds"),
     out_dir: Path = typer.Option(Path("import-out"), "--out", help="folder for the tire inputs and results"),
     start: Optional[str] = typer.Option(None, help="use the log from this time, e.g. '12 s'"),
     end: Optional[str] = typer.Option(None, help="use the log up to this time"),
@@ -212,7 +214,7 @@ def import_command(
             raise TirelabError("option --bike: --method ride needs the bike that replays the log")
         from .vehicle import maneuvers as mv
 
-        m = mv.replay(estimate.trace(mapped), bike=b)
+        m = estimate.gps_maneuver(mapped) if gps else mv.replay(estimate.trace(mapped), bike=b)
         result = _ride_with_progress(b, m, t_air=ta, t_track=tt)
         result.write(out_dir)
         _print_ride({f"{b.name} replay of {log_file.name}": result.summary()})

@@ -75,3 +75,36 @@ def test_the_replay_rides_the_logged_lap_again_to_the_same_temperatures(known):
             print(f"replay {end} {c}: final {a[c].iloc[-1] - 273.15:.2f} against {b[c].iloc[-1] - 273.15:.2f} degC "
                   f"(rise {rise:.2f} K)")
             assert abs(a[c].iloc[-1] - b[c].iloc[-1]) < 0.2 * rise
+
+
+def test_the_gps_path_at_the_logged_speed_rides_the_lap_again(known, tmp_path):
+    """The ride's path as a 10 Hz GPS would log it (latitude and longitude
+    about 45 deg N, 0.5 m of noise on each fix), the speed at 20 Hz:
+    followed by the rider at the logged speed, the same lap to the same
+    temperatures."""
+    bike, r, _ = known
+    v = r.vehicle.iloc[::10]
+    rng = np.random.default_rng(7)
+    earth, lat0 = 6371008.8, np.radians(45.0)
+    x = v["x"].to_numpy() + rng.normal(0, 0.5, len(v))
+    y = v["y"].to_numpy() + rng.normal(0, 0.5, len(v))
+    lat = np.degrees(lat0 + y / earth)
+    lon = np.degrees(x / (earth * np.cos(lat0)))
+    rows = ['"Format","AiM CSV File"', '"Sample Rate","10"', "",
+            '"Time","GPS Speed","GPS Latitude","GPS Longitude"', '"s","km/h","deg","deg"', ""]
+    rows += [f'"{t:.3f}","{s * 3.6:.2f}","{la:.8f}","{lo:.8f}"' for t, s, la, lo in zip(v.index, v["speed"], lat, lon)]
+    path = tmp_path / "gps.csv"
+    path.write_text("\n".join(rows) + "\n")
+    mapped = loggers.map_channels(loggers.read(path), "aim")
+    m = estimate.gps_maneuver(mapped)
+    ridden = float(np.sum(np.hypot(np.diff(v["x"]), np.diff(v["y"]))))
+    assert abs(m.length - 20 - ridden) < 0.01 * ridden  # after the 20 m lead-in, the distance ridden
+    again = ride(bike, m)
+    assert again.crashed is None
+    for end in ("front", "rear"):
+        a, b = getattr(again, end).table, getattr(r, end).table
+        for c in ("T_tread_core", "T_tread_surface"):
+            rise = b[c].iloc[-1] - b[c].iloc[0]
+            print(f"GPS {end} {c}: final {a[c].iloc[-1] - 273.15:.2f} against {b[c].iloc[-1] - 273.15:.2f} degC "
+                  f"(rise {rise:.2f} K)")
+            assert abs(a[c].iloc[-1] - b[c].iloc[-1]) < 0.2 * rise

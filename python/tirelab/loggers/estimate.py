@@ -118,10 +118,19 @@ def trace(mapped: Mapped):
 
 
 def gps_path(mapped: Mapped) -> tuple[np.ndarray, np.ndarray]:
-    """The GPS track as x east, y north (m) from its first point
-    (equirectangular: within 1e-4 of the distances over a few km)."""
+    """The GPS track as x east, y north (m) from its first fix
+    (equirectangular about it: within 1e-4 of the distances over a few km)."""
+    mapped.match.require(("latitude",), ("longitude",))
     lat, lon = mapped["latitude"], mapped["longitude"]
     r = 6371008.8  # mean Earth radius, m (IUGG)
-    x = r * math.cos(float(lat[0])) * (lon - lon[0])
-    y = r * (lat - lat[0])
-    return x, y
+    return r * math.cos(float(lat[0])) * (lon - lon[0]), r * (lat - lat[0])
+
+
+def gps_maneuver(mapped: Mapped):
+    """The line of the GPS fixes and the logged speed along it, for the rider
+    to follow (`vehicle.maneuvers.follow`)."""
+    from ..vehicle.maneuvers import follow
+
+    v = _checked_speed(mapped)
+    x, y = gps_path(mapped)
+    return follow(x, y, v, name=f"GPS path of {mapped.match.log.source}")

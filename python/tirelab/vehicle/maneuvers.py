@@ -480,3 +480,48 @@ def replay(trace, *, lead_in: Quantity = "20 m", bike=None) -> Maneuver:
     kappa[grid < lead] = 0.0
     x, y = _from_curvature(kappa)
     return Maneuver("replay", x, y, speed, description=f"{t[-1] - t[0]:.1f} s of trace, {s[-1]:.0f} m")
+
+
+#: The GPS path's smoothing, m: the spline may pass this far (rms) from the
+#: fixes. What matters is the noise from fix to fix, not the absolute error
+#: (a logger GPS's 1-2 m drifts slowly); on a ridden lap with 0.5 m of
+#: white noise added, 0.3 m left the noise as curvature (3x the lap's rms
+#: curvature) and 0.5 to 1 m did not (docs/validation.md).
+GPS_ACCURACY = 0.5
+
+
+def follow(x, y, speed, *, lead_in: Quantity = "20 m", accuracy: Quantity = GPS_ACCURACY,
+           name: str = "GPS path") -> Maneuver:
+    """A line through logged positions (x east, y north, m, in time order)
+    and the logged speed at each (m/s): smoothing splines of x and y
+    against the distance along the fixes, each passing within `accuracy`
+    (rms) of them (the fixes' noise would otherwise be curvature: 1 m of
+    noise at 1 m spacing is a 1/m swing), sampled every DS, after a straight
+    lead-in along the first heading; the speed by distance."""
+    from scipy.interpolate import UnivariateSpline
+
+    x, y, v = (np.asarray(a, dtype=float) for a in (x, y, speed))
+    if not (len(x) == len(y) == len(v)) or len(x) < 4:
+        raise ParameterError(f"{name}: x, y and speed of the same length, 4 points or more (got {len(x)}, {len(y)}, {len(v)})")
+    step = np.hypot(np.diff(x), np.diff(y))
+    keep = np.concatenate([[True], step > 1e-3])  # a standing bike's repeated fixes
+    x, y, v = x[keep], y[keep], v[keep]
+    if len(x) < 4:
+        raise ParameterError(f"{name}: fewer than 4 distinct positions")
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
+    sigma = si(accuracy, "m", "accuracy", positive=True)
+    sx = UnivariateSpline(s, x, s=len(s) * sigma ** 2)
+    sy = UnivariateSpline(s, y, s=len(s) * sigma ** 2)
+    fine = np.linspace(0.0, s[-1], max(int(s[-1] / (DS / 4)), 8) + 1)
+    fx, fy = sx(fine), sy(fine)
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fx), np.diff(fy)))])
+    lead = si(lead_in, "m", "lead_in", positive=True)
+    grid = np.arange(0.0, arc[-1], DS)
+    px, py = np.interp(grid, arc, fx), np.interp(grid, arc, fy)
+    heading = math.atan2(py[1] - py[0], px[1] - px[0])
+    back = np.arange(lead, 0.0, -DS)
+    px = np.concatenate([px[0] - back * math.cos(heading), px])
+    py = np.concatenate([py[0] - back * math.sin(heading), py])
+    speed_along = np.interp(np.interp(grid, arc, fine), s, v)
+    speed_along = np.concatenate([np.full(len(back), speed_along[0]), speed_along])
+    return Maneuver(name, px, py, speed_along, description=f"{arc[-1]:.0f} m of GPS fixes, smoothed to {sigma:g} m")
