@@ -389,3 +389,27 @@ def test_a_corrupt_xrk_file_is_one_line(tmp_path):
     with pytest.raises(LoggerError, match="no channels: not an AiM .xrk/.xrz file, or an empty one") as e:
         loggers.read(path)
     assert str(path) in str(e.value) and "\n" not in str(e.value)
+
+
+def test_the_frame_puts_every_channel_on_one_time_base_with_its_units(tmp_path):
+    path = write_ld(tmp_path / "f.ld", [("Speed", "km/h", 10, np.arange(20) * 10, (3, 2), 0, 1, 1, 0),
+                                        ("Lean", "deg", 20, np.arange(40), (3, 2), 0, 1, 1, 0)])
+    frame = loggers.read(path).frame()
+    assert list(frame.columns) == ["Speed", "Lean"] and frame.attrs["units"] == {"Speed": "m/s", "Lean": "rad"}
+    assert np.diff(frame.index).min() == pytest.approx(0.05)
+    assert frame["Speed"].iloc[1] == pytest.approx(5 / 3.6)  # halfway between 0 and 10 km/h
+    assert np.isnan(frame["Speed"].iloc[-1])  # Speed ends at 1.9 s, Lean at 1.95 s
+
+
+@pytest.mark.parametrize("command", [["thermal"], ["mechanics", "run", "--coupled"]])
+def test_thermal_and_mechanics_run_take_a_logger_file_with_a_profile(tmp_path, command):
+    log = _cornering_log(tmp_path)
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "tirelab.cli", *command, str(log), "--profile", "aim", "--tire",
+                        "rear_115_75_R17", "--bike", "pre_moto3_moto3_tires", "--out", str(out), "--no-figures"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (out / "channels.csv").is_file() and "rear_115_75_R17" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "tirelab.cli", *command, str(log), "--tire", "rear_115_75_R17",
+                        "--out", str(tmp_path / "plain")], capture_output=True, text=True)
+    assert r.returncode == 2 and "(a logger file? map its channels with --profile" in r.stderr

@@ -133,7 +133,7 @@ def thermal(
     """Run the layered thermal model of TIRE on TELEMETRY."""
     _out_folder(out_dir)
     t = Tire.load(tire)
-    tel = Telemetry.read(telemetry) if profile is None else _logged(telemetry, profile, wheel, t, bike)
+    tel = _telemetry(telemetry) if profile is None else _logged(telemetry, profile, wheel, t, bike)
     with _options(ribs="--ribs", sectors="--sectors", dt="--dt"):
         result = simulate_thermal(t, tel, ribs=ribs, sectors=sectors, dt=_quantity(dt, "s", "--dt", positive=True),
                                   initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature"),
@@ -141,6 +141,20 @@ def thermal(
     result.write(out_dir, figures=figures)
     _print_summary({t.name: result.summary()})
     out.print(f"results in {out_dir}/")
+
+
+def _telemetry(path: Path, kinematics: bool = False) -> Telemetry:
+    """A telemetry file; one that a logger wrote gets the hint to map it with a profile."""
+    from .errors import TelemetryError
+
+    try:
+        return Telemetry.read(path, kinematics=kinematics)
+    except TelemetryError as e:
+        head = path.read_bytes()[:64].lstrip(b"\xef\xbb\xbf\"") if path.is_file() else b""
+        if path.suffix.lower() in (".ld", ".xrk", ".xrz") or head.lower().startswith(b"format"):
+            raise TelemetryError(f"{e} (a logger file? map its channels with --profile aim, motec, 2d or a "
+                                 "profile YAML)") from None
+        raise
 
 
 def _logged(path: Path, profile: str, wheel: Wheel, tire: Tire, bike: Optional[str], **mapping) -> Telemetry:
@@ -408,7 +422,7 @@ def mechanics_run(
 
     _out_folder(out_dir)
     t = Tire.load(tire)
-    kin = Telemetry.read(kinematics, kinematics=True) if profile is None else _logged(kinematics, profile, wheel, t, bike)
+    kin = _telemetry(kinematics, kinematics=True) if profile is None else _logged(kinematics, profile, wheel, t, bike)
     with _options(ribs="--ribs"):
         result = simulate_tire(t, kin, mechanics="brush" if brush else "mf",
                                coupled=coupled, ribs=ribs,
