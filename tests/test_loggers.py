@@ -248,7 +248,7 @@ def test_a_flipped_lateral_acceleration_is_named(tmp_path):
 
 def test_two_disagreeing_channels_are_named_both(tmp_path):
     log = loggers.read(_cornering_log(tmp_path, flip_lat=True, yaw=False))
-    with pytest.raises(LoggerError, match="channels 'Lean Angle' \\(lean\\) and 'GPS LatAcc' \\(lateral_acceleration\\) "
+    with pytest.raises(LoggerError, match="'Lean Angle' \\(lean\\) and 'GPS LatAcc' \\(lateral_acceleration\\) "
                                           "disagree in sign on 100 % of"):
         loggers.map_channels(log, "aim")
 
@@ -307,7 +307,7 @@ def test_a_stop_in_the_log_is_refused_with_its_time(tmp_path):
     path = tmp_path / "stop.csv"
     path.write_text(body)
     with pytest.raises(LoggerError, match="below 1 m/s from 2.00 to 2.90 s"):
-        loggers.tire_inputs(path, "tirelab_like" if False else _tirelab_profile(tmp_path))
+        loggers.tire_inputs(path, _tirelab_profile(tmp_path))
     assert loggers.tire_inputs(path, _tirelab_profile(tmp_path), end=1.9)["rear"].duration == pytest.approx(1.9)
 
 
@@ -413,3 +413,94 @@ def test_thermal_and_mechanics_run_take_a_logger_file_with_a_profile(tmp_path, c
     r = subprocess.run([sys.executable, "-m", "tirelab.cli", *command, str(log), "--tire", "rear_115_75_R17",
                         "--out", str(tmp_path / "plain")], capture_output=True, text=True)
     assert r.returncode == 2 and "(a logger file? map its channels with --profile" in r.stderr
+
+
+def _gps_log(tmp_path, *, flip_lat=False, name="gps.csv"):
+    """Speed, a ground-plane lateral acceleration (AiM's signs) and the GPS
+    track of a bike weaving along y = 8 sin(x / 20) at 20 m/s, no lean channel."""
+    earth, lat0 = 6371008.8, np.radians(45.0)
+    s = np.arange(0, 800, 1.0)  # 20 Hz at 20 m/s
+    x, y = s, 8 * np.sin(s / 20)
+    k = -(8 / 400) * np.sin(s / 20) / (1 + (0.4 * np.cos(s / 20)) ** 2) ** 1.5  # curvature, positive left
+    a_left = 400 * k
+    lat, lon = np.degrees(lat0 + y / earth), np.degrees(x / (earth * np.cos(lat0)))
+    rows = _aim(s / 20, ["GPS Speed", "GPS LatAcc", "GPS Latitude", "GPS Longitude"], ["km/h", "g", "deg", "deg"])
+    sign = 1 if flip_lat else -1  # AiM: positive turning right
+    rows += [f'"{t:.3f}","72.00","{sign * a / G0:.4f}","{la:.9f}","{lo:.9f}"'
+             for t, a, la, lo in zip(s / 20, a_left, lat, lon)]
+    path = tmp_path / name
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def test_the_gps_track_checks_a_lone_lateral_channel(tmp_path):
+    mapped = loggers.map_channels(loggers.read(_gps_log(tmp_path)), "aim")
+    assert mapped.signs == "signs agree: lateral_acceleration, GPS track"
+    with pytest.raises(LoggerError, match=re.escape("channel 'GPS LatAcc' (lateral_acceleration) looks flipped")):
+        loggers.map_channels(loggers.read(_gps_log(tmp_path, flip_lat=True, name="f.csv")), "aim")
+    lone = tmp_path / "lone.csv"
+    lone.write_text("Time,Speed,Lean\ns,km/h,deg\n" + "".join(f"{i / 10},{60},{10}\n" for i in range(100)))
+    assert loggers.map_channels(loggers.read(lone), _tirelab_profile(tmp_path)).signs.startswith(
+        "signs not checked: lean alone")
+
+
+def test_without_a_lean_the_replay_leans_for_the_logged_acceleration_on_the_bikes_crown(tmp_path):
+    from tirelab.loggers import estimate
+    from tirelab.vehicle import Bike
+    from tirelab.vehicle.maneuvers import crown_and_height, lean_acceleration
+
+    bike = Bike.load("pre_moto3_moto3_tires")
+    mapped = loggers.map_channels(loggers.read(_gps_log(tmp_path)), "aim")
+    lean = estimate.trace(mapped, bike)["lean"].to_numpy()
+    # what replay(bike=) turns the lean back into: the logged acceleration
+    assert np.allclose(lean_acceleration(lean, *crown_and_height(bike)), mapped["lateral_acceleration"], atol=1e-12)
+    assert np.max(np.abs(lean)) > np.max(np.abs(np.arctan(mapped["lateral_acceleration"] / 9.81)))  # the crown asks more
+
+
+def test_forces_beyond_the_tires_grip_are_said(tmp_path):
+    t = np.arange(0, 10, 0.05)
+    body = "Time,Speed,Lean\ns,km/h,deg\n" + "".join(f"{ti:.2f},{150},{62 * np.sin(ti):.2f}\n" for ti in t)
+    path = tmp_path / "hard.csv"
+    path.write_text(body)
+    inputs = loggers.tire_inputs(path, _tirelab_profile(tmp_path), bike="pre_moto3")
+    notes = inputs["front"].notes + inputs["rear"].notes
+    assert notes and "need more grip than" in notes[0] and "held at its peak" in notes[0]
+
+
+def test_profile_cycles_signs_and_ambiguous_names_are_refused(tmp_path):
+    loop = tmp_path / "loop.yaml"
+    loop.write_text("extends: loop.yaml\nchannels:\n  speed: [Speed]\n")
+    with pytest.raises(LoggerError, match="extends itself"):
+        loggers.Profile.load(loop)
+    flag = tmp_path / "flag.yaml"
+    flag.write_text("channels:\n  speed: {names: [Speed], sign: true}\n")
+    with pytest.raises(LoggerError, match="channels.speed.sign: True: 1"):
+        loggers.Profile.load(flag)
+    twin = tmp_path / "twin.csv"
+    twin.write_text("Time,lean angle,LEAN_ANGLE,Speed\ns,deg,deg,km/h\n0,1,2,50\n0.1,1,2,50\n0.2,1,2,50\n")
+    with pytest.raises(LoggerError, match="'Lean Angle' matches channels 'lean angle', 'LEAN_ANGLE'"):
+        loggers.map_channels(loggers.read(twin), "aim")
+
+
+def test_a_front_tire_gets_the_front_wheels_inputs_and_the_log_options_work(tmp_path):
+    log = _cornering_log(tmp_path)
+    run = [sys.executable, "-m", "tirelab.cli", "thermal", str(log), "--profile", "aim", "--tire", "front_120_70_ZR17",
+           "--no-figures"]
+    r = subprocess.run([*run, "--out", str(tmp_path / "f"), "--start", "5 s", "--end", "25 s", "--t-track", "50 degC"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    import pandas as pd
+
+    channels = pd.read_csv(tmp_path / "f" / "channels.csv")
+    assert channels.iloc[-1, 0] == pytest.approx(20.0, abs=0.06)  # 5 to 25 s
+    r = subprocess.run([*run, "--out", str(tmp_path / "g"), "--wheel", "rear"], capture_output=True, text=True)
+    assert r.returncode == 2 and "front_120_70_ZR17 is a front tire" in r.stderr
+
+
+def test_fmu_export_to_a_folder_is_one_line(tmp_path):
+    pytest.importorskip("fmpy")
+    folder = tmp_path / "x.fmu"
+    folder.mkdir()
+    r = subprocess.run([sys.executable, "-m", "tirelab.cli", "fmu", "export", str(folder), "--tire", "rear_180_55_ZR17"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "a folder, not a file" in r.stderr and len(r.stderr.strip().splitlines()) == 1

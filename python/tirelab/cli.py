@@ -52,6 +52,15 @@ class Wheel(str, Enum):
     both = "both"
 
 
+#: The options of every command that reads a logger file.
+LOG_START = typer.Option(None, "--start", help="use the log from this time, e.g. '12 s'")
+LOG_END = typer.Option(None, "--end", help="use the log up to this time")
+LOG_MAX_GAP = typer.Option("0.5 s", "--max-gap", help="longest gap in a channel filled by interpolation")
+LOG_T_AIR = typer.Option("25 degC", "--t-air", help="air temperature, where the log has none")
+LOG_T_TRACK = typer.Option("35 degC", "--t-track", help="track temperature, where the log has none")
+LOG_ENCODING = typer.Option(None, "--encoding", help="a CSV export's text encoding, if not found by itself")
+
+
 def _quantity(text: Optional[str], unit: str, what: str, positive: bool = False) -> Optional[float]:
     """An option's quantity in SI units; a bare number is refused (options carry their units)."""
     if text is None:
@@ -126,14 +135,17 @@ def thermal(
     figures: bool = typer.Option(True, help="write PNG figures"),
     profile: Optional[str] = typer.Option(None, help="TELEMETRY is a logger file (.csv export, .ld): its channel "
                                           "profile (aim, motec, 2d, tirelab or a YAML file)"),
-    wheel: Wheel = typer.Option(Wheel.rear, help="with --profile: the tire the log's inputs are estimated for"),
+    wheel: Optional[Wheel] = typer.Option(None, help="with --profile: front or rear (default: the tire's position)"),
     bike: Optional[str] = typer.Option(None, help="with --profile: the bike whose mass, geometry and other tire "
                                        "the estimate takes (default: a point-mass Pre-Moto3)"),
+    start: Optional[str] = LOG_START, end: Optional[str] = LOG_END, max_gap: str = LOG_MAX_GAP,
+    t_air: str = LOG_T_AIR, t_track: str = LOG_T_TRACK, encoding: Optional[str] = LOG_ENCODING,
 ):
     """Run the layered thermal model of TIRE on TELEMETRY."""
     _out_folder(out_dir)
     t = Tire.load(tire)
-    tel = _telemetry(telemetry) if profile is None else _logged(telemetry, profile, wheel, t, bike)
+    tel = (_telemetry(telemetry) if profile is None else
+           _logged(telemetry, profile, wheel, t, bike, start, end, max_gap, t_air, t_track, encoding))
     with _options(ribs="--ribs", sectors="--sectors", dt="--dt"):
         result = simulate_thermal(t, tel, ribs=ribs, sectors=sectors, dt=_quantity(dt, "s", "--dt", positive=True),
                                   initial_temperature=_quantity(initial_temperature, "K", "--initial-temperature"),
@@ -157,21 +169,65 @@ def _telemetry(path: Path, kinematics: bool = False) -> Telemetry:
         raise
 
 
-def _logged(path: Path, profile: str, wheel: Wheel, tire: Tire, bike: Optional[str], **mapping) -> Telemetry:
-    """One tire's inputs estimated from a logger file (quasi-steady, `tirelab.loggers`)."""
+def _mapped_log(path: Path, profile: str, start: Optional[str], end: Optional[str], max_gap: str,
+                encoding: Optional[str]):
+    """A logger file's channels mapped by the profile, and the mapping printed:
+    what each role was found as, the gaps filled, the sign check."""
+    from rich.markup import escape
+
     from . import loggers
+
+    log = loggers.read(path, encoding=encoding)
+    mapped = loggers.map_channels(log, profile, start=_quantity(start, "s", "--start"), end=_quantity(end, "s", "--end"),
+                                  max_gap=_quantity(max_gap, "s", "--max-gap", positive=True))
+    out.print(f"{escape(log.source)}: {log.format}, {len(log.channels)} channels; profile {mapped.match.profile.name}:")
+    for line in mapped.match.describe():
+        if "missing" not in line or line.split()[0] in ("speed", "lean", "lateral_acceleration", "yaw_rate"):
+            out.print(f"  {escape(line)}")
+    for line in mapped.gap_report():
+        out.print(f"  gap filled: {escape(line)}")
+    out.print(f"  {escape(mapped.signs)}")
+    return mapped
+
+
+def _estimated(mapped, bike, tires: dict | None, t_air: str, t_track: str) -> dict:
+    """Both tires' inputs by the quasi-steady estimate, with what it says of them printed."""
+    from rich.markup import escape
+
+    from .loggers import estimate
+    from .vehicle.maneuvers import crown_and_height
+
+    inputs = estimate.quasi_steady(mapped, bike=bike, tires=tires, t_air=_quantity(t_air, "K", "--t-air", True),
+                                   t_track=_quantity(t_track, "K", "--t-track", True))
+    gap = estimate.lean_disagreement(mapped, *crown_and_height(bike))
+    if gap is not None:
+        out.print(f"  the lean's lateral acceleration and the logged one differ by {gap:.2f} m/s^2 rms (a rider "
+                  "hanging off leans the bike less than the turn needs; the estimate takes the lean)")
+    for end in ("front", "rear"):
+        for note in inputs[end].notes:
+            out.print(f"  {end}: {escape(note)}")
+    return inputs
+
+
+def _logged(path: Path, profile: str, wheel: Optional[Wheel], tire: Tire, bike: Optional[str], start, end, max_gap,
+            t_air, t_track, encoding) -> Telemetry:
+    """One tire's inputs estimated from a logger file (quasi-steady), for
+    the end of the bike `tire` is made for (or `wheel`, which must agree)."""
     from . import maneuvers as qs
 
-    if wheel is Wheel.both:
-        raise TirelabError("option --wheel: with --profile, front or rear (the tire given with --tire)")
+    position = tire.spec.position
+    if wheel is Wheel.both or (wheel is not None and wheel.value != position):
+        raise TirelabError(f"option --wheel: {tire.name} is a {position} tire: its inputs are the {position} "
+                           "wheel's (leave --wheel out, or give a tire of that end)")
     b = None
     if bike is not None:
         from .vehicle import Bike
 
         b = Bike.load(bike)
-    tires = dict(b.tires) if b is not None else qs._default_tires(None)
-    tires[wheel.value] = tire
-    return loggers.tire_inputs(loggers.read(path), profile, bike=b, tires=tires, **mapping)[wheel.value]
+    tires = qs.default_tires(dict(b.tires) if b is not None else None)
+    tires[position] = tire
+    mapped = _mapped_log(path, profile, start, end, max_gap, encoding)
+    return _estimated(mapped, b, tires, t_air, t_track)[position]
 
 
 class Method(str, Enum):
@@ -190,58 +246,41 @@ def import_command(
     gps: bool = typer.Option(False, "--gps", help="with --method ride: follow the GPS path at the logged speed "
                              "instead of the line the lean holds"),
     out_dir: Path = typer.Option(Path("import-out"), "--out", help="folder for the tire inputs and results"),
-    start: Optional[str] = typer.Option(None, help="use the log from this time, e.g. '12 s'"),
-    end: Optional[str] = typer.Option(None, help="use the log up to this time"),
-    max_gap: str = typer.Option("0.5 s", help="longest gap in a channel filled by interpolation"),
-    t_air: str = typer.Option("25 degC", help="air temperature, where the log has none"),
-    t_track: str = typer.Option("35 degC", help="track temperature, where the log has none"),
-    encoding: Optional[str] = typer.Option(None, help="a CSV export's text encoding, if not found by itself"),
+    start: Optional[str] = LOG_START, end: Optional[str] = LOG_END, max_gap: str = LOG_MAX_GAP,
+    t_air: str = LOG_T_AIR, t_track: str = LOG_T_TRACK, encoding: Optional[str] = LOG_ENCODING,
     figures: bool = typer.Option(True, help="write PNG figures"),
 ):
     """Read LOG_FILE, map its channels with PROFILE, derive both tires' inputs and run both tires
     coupled (Magic Formula, grip and pressure from the thermal state); write front_inputs.csv,
     rear_inputs.csv and each tire's results (estimate), or the ride (ride)."""
-    from . import loggers
     from .loggers import estimate
 
     _out_folder(out_dir)
-    mapping = dict(start=_quantity(start, "s", "--start"), end=_quantity(end, "s", "--end"),
-                   max_gap=_quantity(max_gap, "s", "--max-gap", positive=True))
-    ta, tt = _quantity(t_air, "K", "--t-air", True), _quantity(t_track, "K", "--t-track", True)
-    log = loggers.read(log_file, encoding=encoding)
-    mapped = loggers.map_channels(log, profile, **mapping)
-    out.print(f"{log.source}: {log.format}, {len(log.channels)} channels; profile {mapped.match.profile.name}:")
-    from rich.markup import escape
-
-    for line in mapped.match.describe():
-        if "missing" not in line or line.split()[0] in ("speed", "lean", "lateral_acceleration", "yaw_rate"):
-            out.print(f"  {escape(line)}")
-    for line in mapped.gap_report():
-        out.print(f"  gap filled: {escape(line)}")
     b = None
     if bike is not None:
         from .vehicle import Bike
 
         b = Bike.load(bike)
+    if method is Method.ride and b is None:
+        raise TirelabError("option --bike: --method ride needs the bike that replays the log")
+    mapped = _mapped_log(log_file, profile, start, end, max_gap, encoding)
     if method is Method.ride:
-        if b is None:
-            raise TirelabError("option --bike: --method ride needs the bike that replays the log")
         from .vehicle import maneuvers as mv
 
-        m = estimate.gps_maneuver(mapped) if gps else mv.replay(estimate.trace(mapped), bike=b)
-        result = _ride_with_progress(b, m, t_air=ta, t_track=tt)
+        m = estimate.gps_maneuver(mapped) if gps else mv.replay(estimate.trace(mapped, b), bike=b)
+        # the ride takes one air and one track temperature: the logged ones' means, else the options'
+        air, track = estimate.temperatures(mapped, _quantity(t_air, "K", "--t-air", True),
+                                           _quantity(t_track, "K", "--t-track", True))
+        result = _ride_with_progress(b, m, t_air=float(sum(air) / len(air)), t_track=float(sum(track) / len(track)))
         result.write(out_dir)
         _print_ride({f"{b.name} replay of {log_file.name}": result.summary()})
         out.print(f"results in {out_dir}/")
         return
+    from . import maneuvers as qs
     from .coupled import simulate_tire
 
-    inputs = estimate.quasi_steady(mapped, bike=b, t_air=ta, t_track=tt)
-    tires = dict(b.tires) if b is not None else None
-    if tires is None:
-        from . import maneuvers as qs
-
-        tires = qs._default_tires(None)
+    tires = qs.default_tires(dict(b.tires) if b is not None else None)
+    inputs = _estimated(mapped, b, tires, t_air, t_track)
     results = {end: simulate_tire(tires[end], inputs[end], mechanics="mf", coupled=True) for end in ("front", "rear")}
     for end in ("front", "rear"):
         inputs[end].write(out_dir / f"{end}_inputs.csv")
@@ -413,16 +452,19 @@ def mechanics_run(
     figures: bool = typer.Option(True, help="write PNG figures"),
     profile: Optional[str] = typer.Option(None, help="KINEMATICS is a logger file (.csv export, .ld): its channel "
                                           "profile (aim, motec, 2d, tirelab or a YAML file)"),
-    wheel: Wheel = typer.Option(Wheel.rear, help="with --profile: the tire the log's inputs are estimated for"),
+    wheel: Optional[Wheel] = typer.Option(None, help="with --profile: front or rear (default: the tire's position)"),
     bike: Optional[str] = typer.Option(None, help="with --profile: the bike whose mass, geometry and other tire "
                                        "the estimate takes (default: a point-mass Pre-Moto3)"),
+    start: Optional[str] = LOG_START, end: Optional[str] = LOG_END, max_gap: str = LOG_MAX_GAP,
+    t_air: str = LOG_T_AIR, t_track: str = LOG_T_TRACK, encoding: Optional[str] = LOG_ENCODING,
 ):
     """Forces and temperatures of TIRE from KINEMATICS (mechanics + thermal model)."""
     from .coupled import simulate_tire
 
     _out_folder(out_dir)
     t = Tire.load(tire)
-    kin = _telemetry(kinematics, kinematics=True) if profile is None else _logged(kinematics, profile, wheel, t, bike)
+    kin = (_telemetry(kinematics, kinematics=True) if profile is None else
+           _logged(kinematics, profile, wheel, t, bike, start, end, max_gap, t_air, t_track, encoding))
     with _options(ribs="--ribs"):
         result = simulate_tire(t, kin, mechanics="brush" if brush else "mf",
                                coupled=coupled, ribs=ribs,

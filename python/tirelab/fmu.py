@@ -141,8 +141,13 @@ def export(tire: Tire | str, path: str | Path, *, mechanics: str = "mf", coupled
                                              initial_temperature, mechanics_dt or MECHANICS_DT)
     described = describe(thermal, mech, library)
     xml = model_description(tire, described["variables"], described["token"], mechanics)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    if path.is_dir():
+        raise OutputError(f"{path}: a folder, not a file")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as e:
+        raise OutputError(f"{path}: cannot write there: {e.strerror or e}") from None
     os.close(fd)
     try:
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:

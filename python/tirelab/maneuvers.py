@@ -181,8 +181,13 @@ def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x,
             alpha = np.where(load > 0, -(fy / np.where(load > 0, load, 1.0) + lin.k_gamma * camber) / lin.k_alpha, 0.0)
             kappa = np.where(load > 0, fx[wheel] / np.where(load > 0, load, 1.0) / lin.k_kappa, 0.0)
         fx_w = np.where(load > 0, fx[wheel], 0.0)
+        notes = ()
         if slips == "mf" and tire.spec.mechanics is not None:
-            kappa, alpha = mf_slips(tire, load, fx_w, fy, camber, v, kappa, alpha)
+            kappa, alpha, beyond = mf_slips(tire, load, fx_w, fy, camber, v, kappa, alpha)
+            if beyond.any():
+                first = float(t[np.argmax(beyond)])
+                notes = (f"{int(beyond.sum())} rows ({beyond.sum() / len(t):.1%}, from t = {first:.2f} s) need more "
+                         f"grip than {tire.name}'s Magic Formula has: held at its peak",)
         df = pd.DataFrame({
             "t": t, "Fz": fz[wheel], "Fx": fx_w, "Fy": fy,
             "vx": v, "slip_ratio": kappa, "slip_angle": alpha,
@@ -191,14 +196,18 @@ def _tires_from_motion(bike: Motorcycle, tires: dict[str, Tire], t, v, a_y, a_x,
             "T_track": np.full_like(t, cond.t_track) if t_track is None else t_track,
         })
         out[wheel] = Telemetry.from_dataframe(df, units=SI_UNITS, source=f"<{source} {wheel}>")
+        out[wheel].notes = notes
     return out
 
 
 #: The slip solve: Newton steps at most this large (rad, and unit slip),
-#: the slips held within these bounds, and the force residual that ends it (N).
+#: |slip angle| and |slip ratio| held within SLIP_BOUNDS (rad, 1), and the
+#: force residual that ends it, as a share of Fz.
 MAX_SLIP_STEP = 0.02
 SLIP_BOUNDS = (0.35, 0.5)
 SLIP_TOLERANCE = 1e-6
+#: A row whose forces stay this far (share of Fz) from the wanted ones is beyond the tire's peak.
+BEYOND_PEAK = 1e-3
 
 
 def mf_slips(tire: Tire, fz, fx, fy, camber, vx, kappa0, alpha0, iterations: int = 60):
@@ -208,7 +217,8 @@ def mf_slips(tire: Tire, fz, fx, fy, camber, vx, kappa0, alpha0, iterations: int
     against its own force (the cross terms of combined slip left to the
     iteration), from the linear tire's slips. A row whose force is beyond
     the tire's peak ends at the slip of the largest force it reaches (the
-    Newton step is taken only while the force still grows with the slip)."""
+    Newton step is taken only while the force still grows with the slip).
+    Returns kappa, alpha and the rows beyond the peak (a boolean mask)."""
     from .magic_formula import MagicFormula
 
     mf = MagicFormula.of_tire(tire)
@@ -238,7 +248,9 @@ def mf_slips(tire: Tire, fz, fx, fy, camber, vx, kappa0, alpha0, iterations: int
         sy = np.where(past_y, -np.sign(alpha) * 0.25 * MAX_SLIP_STEP, -ry / np.where(past_y, -1.0, dy))
         kappa = np.clip(kappa + np.clip(sx, -MAX_SLIP_STEP, MAX_SLIP_STEP), -SLIP_BOUNDS[1], SLIP_BOUNDS[1])
         alpha = np.clip(alpha + np.clip(sy, -MAX_SLIP_STEP, MAX_SLIP_STEP), -SLIP_BOUNDS[0], SLIP_BOUNDS[0])
-    return np.where(loaded, kappa, 0.0), np.where(loaded, alpha, 0.0)
+    gx, gy = forces(kappa, alpha)
+    beyond = loaded & (np.hypot(gx - fx, gy - fy) > BEYOND_PEAK * np.maximum(fz, 1.0))
+    return np.where(loaded, kappa, 0.0), np.where(loaded, alpha, 0.0), beyond
 
 
 def wheel_spin(tire: Tire, fz, vx, kappa, camber) -> np.ndarray:
@@ -256,7 +268,8 @@ def wheel_spin(tire: Tire, fz, vx, kappa, camber) -> np.ndarray:
     return out["omega"].to_numpy()
 
 
-def _default_tires(tires):
+def default_tires(tires: dict | None = None) -> dict:
+    """`tires`, or the generator's own: the 600-class pair the paper's bike rides."""
     return tires or {"front": Tire.load("front_120_70_ZR17"), "rear": Tire.load("rear_180_55_ZR17")}
 
 
@@ -294,7 +307,7 @@ def slalom(*, speed: float = 60 / 3.6, cone_spacing: float = 20.0, line: str | f
     x = np.linspace(0.0, length, points)
     y = amplitude * np.cos(np.pi * x / cone_spacing)
     t, v, a_y, a_x = _path_kinematics(x, y, lambda t: np.full_like(t, speed), conditions.rate, duration)
-    return _tires_from_motion(bike, _default_tires(tires), t, v, a_y, a_x, conditions)
+    return _tires_from_motion(bike, default_tires(tires), t, v, a_y, a_x, conditions)
 
 
 def corner(*, speed: float = 60 / 3.6, radius: float = 30.0, duration: float = 30.0, direction: str = "left",
@@ -310,7 +323,7 @@ def corner(*, speed: float = 60 / 3.6, radius: float = 30.0, duration: float = 3
     t = _times(duration, conditions.rate)
     v = np.full_like(t, speed)
     a_y = np.full_like(t, (1 if direction == "left" else -1) * speed**2 / radius)
-    return _tires_from_motion(bike, _default_tires(tires), t, v, a_y, np.zeros_like(t), conditions)
+    return _tires_from_motion(bike, default_tires(tires), t, v, a_y, np.zeros_like(t), conditions)
 
 
 def straight(*, top_speed: float = 100 / 3.6, acceleration: float = 4.0, braking: float = 8.0, hold: float = 2.0,
@@ -331,4 +344,4 @@ def straight(*, top_speed: float = 100 / 3.6, acceleration: float = 4.0, braking
     t = _times(t3, conditions.rate, what="straight: the run top_speed / acceleration + hold + top_speed / braking")
     v = np.clip(np.where(t < t1, start_speed + acceleration * t, np.where(t < t2, top_speed, top_speed - braking * (t - t2))), 0, None)
     a_x = np.where(t < t1, acceleration, np.where(t < t2, 0.0, np.where(v > 0, -braking, 0.0)))
-    return _tires_from_motion(bike, _default_tires(tires), t, v, np.zeros_like(t), a_x, conditions)
+    return _tires_from_motion(bike, default_tires(tires), t, v, np.zeros_like(t), a_x, conditions)

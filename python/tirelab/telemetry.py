@@ -69,6 +69,8 @@ class Telemetry:
         self.source = source
         #: Optional channels that were absent and hold zeros.
         self.filled = filled
+        #: What the maker of these inputs says of them (an estimate's rows beyond the tire's grip).
+        self.notes: tuple[str, ...] = ()
 
     # -- reading -----------------------------------------------------------
     @classmethod

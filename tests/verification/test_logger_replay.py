@@ -48,6 +48,10 @@ def test_the_estimate_recovers_loads_forces_and_temperatures_of_the_ride(known):
             print(f"{end} {c}: rms error {err:.0f} N of rms {rms:.0f} N ({100 * err / rms:.1f} %)")
             assert err < share * rms
         assert np.sqrt(np.mean((est["camber"].to_numpy() - _at(ref, t, "camber")) ** 2)) < np.radians(0.5)
+        # signed: a mirrored lap (a flipped channel) would have the same rms and temperatures
+        corr = np.corrcoef(est["Fy"].to_numpy(), _at(ref, t, "Fy"))[0, 1]
+        print(f"{end} Fy: correlation with the ride's {corr:.3f}")
+        assert corr > 0.95
         res = tirelab.simulate_tire(bike.tires[end], inputs[end], mechanics="mf", coupled=True)
         for c in ("T_tread_core", "T_tread_surface"):
             a = res.channels[c].to_numpy()
@@ -70,6 +74,13 @@ def test_the_replay_rides_the_logged_lap_again_to_the_same_temperatures(known):
             ra, rb = np.sqrt(np.mean(a[c] ** 2)), np.sqrt(np.mean(b[c] ** 2))
             print(f"replay {end} {c}: rms {ra:.0f} against {rb:.0f} N")
             assert abs(ra - rb) < 0.1 * rb
+        # signed, by distance along the lap (the replay starts 20 m earlier and rides its own pace)
+        sa = np.cumsum(again.vehicle["speed"].to_numpy()) * 0.01 - 20.0
+        sb = np.cumsum(r.vehicle["speed"].to_numpy()) * 0.01
+        grid = np.linspace(50.0, min(sa[-1], sb[-1]) - 10.0, 2000)
+        corr = np.corrcoef(np.interp(grid, sa, a["Fy"].to_numpy()), np.interp(grid, sb, b["Fy"].to_numpy()))[0, 1]
+        print(f"replay {end} Fy by distance: correlation with the ride's {corr:.3f}")
+        assert corr > 0.9
         for c in ("T_tread_core", "T_tread_surface"):
             rise = b[c].iloc[-1] - b[c].iloc[0]
             print(f"replay {end} {c}: final {a[c].iloc[-1] - 273.15:.2f} against {b[c].iloc[-1] - 273.15:.2f} degC "

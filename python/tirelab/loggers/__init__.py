@@ -51,11 +51,9 @@ def map_channels(log: Log, profile: str | Path | Profile, *, start: float | None
     `max_gap` s filled and reported, and the lean, lateral acceleration and
     yaw rate checked to agree in sign."""
     prof = profile if isinstance(profile, Profile) else Profile.load(profile)
-    match = prof.match(log)
     if start is not None or end is not None:
         log = log.cut(start, end)
-        match = prof.match(log)
-    return match.series(rate=rate, max_gap=max_gap)
+    return prof.match(log).series(rate=rate, max_gap=max_gap)
 
 
 def tire_inputs(log: Log | str | Path, profile: str | Path | Profile, *, bike=None, tires: dict | None = None,

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LoggerError, one_line
-from .log import Log, channel, check_times
+from .log import Log, channel
 
 
 def read(path: str | Path) -> Log:
@@ -36,7 +36,10 @@ def read(path: str | Path) -> Log:
             values = np.asarray(values, dtype=float)
         except (TypeError, ValueError):
             continue  # a text channel: not a signal
-        check_times(t, f"{where}: channel '{name}'")
+        keep = np.concatenate([[True], np.diff(t) > 0])  # a repeated timecode: its first sample
+        if np.any(np.diff(t) < 0):
+            continue  # a channel whose times go back cannot be a signal; the others still are
+        t, values = t[keep], values[keep]
         unit = libxrk.ChannelMetadata.from_channel_table(table).units
         channels[name] = channel(name, t, values, unit, where)
     if not channels:  # libxrk reads a file that is not AiM's as one without channels

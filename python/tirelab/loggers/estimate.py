@@ -13,7 +13,6 @@ import numpy as np
 from ..errors import LoggerError
 from .profiles import Mapped
 
-G = 9.81
 #: The speed derivative's smoothing window (Savitzky-Golay, quadratic), s:
 #: logged speed carries its sensor's noise and steps.
 SMOOTHING = 0.5
@@ -25,7 +24,9 @@ def lateral_acceleration(mapped: Mapped, crown_radius: float = 0.0, cg_height: f
     """The ground-plane lateral acceleration (positive left), m/s^2: the one
     the logged lean holds (`vehicle.maneuvers.lean_acceleration`, with the
     crown's offset); else the logged lateral acceleration; else speed times
-    yaw rate."""
+    yaw rate. The lean is taken first: a bike's lean sensor is its most
+    common and least noisy lateral channel; a rider hanging off makes the
+    bike lean less than the turn needs (`lean_disagreement` says by how much)."""
     from ..vehicle.maneuvers import lean_acceleration
 
     if "lean" in mapped:
@@ -35,14 +36,27 @@ def lateral_acceleration(mapped: Mapped, crown_radius: float = 0.0, cg_height: f
     return mapped["speed"] * mapped["yaw_rate"]
 
 
+def lean_disagreement(mapped: Mapped, crown_radius: float, cg_height: float) -> float | None:
+    """The rms difference (m/s^2) between the lateral acceleration the lean
+    holds and the logged one (ground plane), over the rows at speed, when
+    both are logged: a rider hanging off, or a lateral channel that is not
+    the ground plane's, shows here."""
+    from ..vehicle.maneuvers import lean_acceleration
+
+    if "lean" not in mapped or "lateral_acceleration" not in mapped:
+        return None
+    moving = mapped["speed"] > 5.0
+    if not moving.any():
+        return None
+    d = lean_acceleration(mapped["lean"], crown_radius, cg_height) - mapped["lateral_acceleration"]
+    return float(np.sqrt(np.mean(d[moving] ** 2)))
+
+
 def lean_from(mapped: Mapped, a_y: np.ndarray, crown_radius: float, cg_height: float) -> np.ndarray:
-    """The lean (positive right): the logged one, or the one that holds
-    `a_y` (`lean_acceleration` inverted: the effective lean plus the crown's
-    asin(rho sin(phi_eff) / (h - rho)))."""
-    if "lean" in mapped:
-        return mapped["lean"]
-    eff = np.arctan2(-a_y, G)
-    return eff + np.arcsin(np.clip(crown_radius * np.sin(eff) / (cg_height - crown_radius), -1, 1))
+    """The lean (positive right): the logged one, or the one that holds `a_y`."""
+    from ..vehicle.maneuvers import acceleration_lean
+
+    return mapped["lean"] if "lean" in mapped else acceleration_lean(a_y, crown_radius, cg_height)
 
 
 def longitudinal_acceleration(mapped: Mapped) -> np.ndarray:
@@ -88,16 +102,18 @@ def quasi_steady(mapped: Mapped, *, bike=None, tires: dict | None = None, t_air:
     `tirelab.vehicle.Bike` (its mass, centre of mass, wheelbase, drag, brake
     split and tires) or None (the point-mass defaults of
     `tirelab.maneuvers.Motorcycle` and its tires, or `tires`); the air and
-    track temperature the logged ones or these (K)."""
+    track temperature the logged ones or these (K). Each tire's `notes`
+    name the rows whose forces are beyond its grip."""
     from .. import maneuvers as qs
 
     mapped.match.require(("speed",), ("lean", "lateral_acceleration", "yaw_rate"))
     moto = qs.Motorcycle.of_bike(bike) if bike is not None else qs.Motorcycle()
-    tires = tires or (dict(bike.tires) if bike is not None else qs._default_tires(None))
+    tires = tires or qs.default_tires(dict(bike.tires) if bike is not None else None)
     crown = 0.5 * (tires["front"].spec.geometry.crown_radius + tires["rear"].spec.geometry.crown_radius)
+    height = moto.cg_height
     v = _checked_speed(mapped)
-    a_y = lateral_acceleration(mapped, crown, moto.cg_height)
-    lean = lean_from(mapped, a_y, crown, moto.cg_height)
+    a_y = lateral_acceleration(mapped, crown, height)
+    lean = lean_from(mapped, a_y, crown, height)
     a_x = longitudinal_acceleration(mapped)
     air, track = temperatures(mapped, t_air, t_track)
     t = mapped.t - mapped.t[0]
@@ -105,25 +121,30 @@ def quasi_steady(mapped: Mapped, *, bike=None, tires: dict | None = None, t_air:
                                  t_air=air, t_track=track, source=f"estimated from {mapped.match.log.source}")
 
 
-def trace(mapped: Mapped):
+def trace(mapped: Mapped, bike=None):
     """The logged speed and lean as the trace `tirelab.vehicle.maneuvers.replay` rides
-    (a DataFrame of t, speed, lean; the lean from the lateral acceleration or
-    yaw rate, thin-wheel, when not logged)."""
+    (a DataFrame of t, speed, lean); without a lean channel, the lean that
+    holds the logged lateral acceleration (or v r) on `bike`'s crown, the
+    one `replay(bike=)` turns back into that acceleration."""
     import pandas as pd
+
+    from ..vehicle.maneuvers import crown_and_height
 
     mapped.match.require(("speed",), ("lean", "lateral_acceleration", "yaw_rate"))
     v = _checked_speed(mapped)
-    lean = mapped["lean"] if "lean" in mapped else np.arctan2(-lateral_acceleration(mapped), G)
+    crown, height = crown_and_height(bike)
+    lean = lean_from(mapped, lateral_acceleration(mapped, crown, height), crown, height)
     return pd.DataFrame({"t": mapped.t - mapped.t[0], "speed": v, "lean": lean})
 
 
 def gps_path(mapped: Mapped) -> tuple[np.ndarray, np.ndarray]:
-    """The GPS track as x east, y north (m) from its first fix
-    (equirectangular about it: within 1e-4 of the distances over a few km)."""
+    """The GPS track as x east, y north (m): equirectangular about the
+    track's mean latitude (over 3 km north-south at 45 deg the east-west
+    scale is then off by at most 1.2e-4, against 4.7e-4 about an end)."""
     mapped.match.require(("latitude",), ("longitude",))
     lat, lon = mapped["latitude"], mapped["longitude"]
     r = 6371008.8  # mean Earth radius, m (IUGG)
-    return r * math.cos(float(lat[0])) * (lon - lon[0]), r * (lat - lat[0])
+    return r * math.cos(float(np.mean(lat))) * (lon - lon[0]), r * (lat - lat[0])
 
 
 def gps_maneuver(mapped: Mapped):

@@ -102,11 +102,14 @@ class Log:
 
     def find(self, name: str) -> Channel | None:
         """A channel by name, ignoring case, spaces, dots, dashes and underscores."""
+        if name in self.channels:
+            return self.channels[name]
         key = _folded(name)
-        for c in self.channels.values():
-            if _folded(c.name) == key:
-                return c
-        return None
+        hits = [c for c in self.channels.values() if _folded(c.name) == key]
+        if len(hits) > 1:
+            raise LoggerError(f"{self.source}: '{name}' matches channels {', '.join(repr(c.name) for c in hits)}: "
+                              "name one of them exactly in the profile")
+        return hits[0] if hits else None
 
     def cut(self, start: float | None = None, end: float | None = None) -> "Log":
         """The samples from `start` to `end` (s, either None: the file's)."""
@@ -132,7 +135,10 @@ class Log:
             return pd.DataFrame()
         t0 = min(c.t[0] for c in chans)
         t1 = max(c.t[-1] for c in chans)
-        rate = rate or max(c.rate for c in chans if np.isfinite(c.rate))
+        rates = [c.rate for c in chans if np.isfinite(c.rate)]
+        if not rates and rate is None:
+            raise LoggerError(f"{self.source}: every channel has one sample: no time base")
+        rate = rate or max(rates)
         t = t0 + np.arange(int(math.floor((t1 - t0) * rate + 1e-9)) + 1) / rate
         cols = {}
         for c in chans:

@@ -100,5 +100,5 @@ def read(path: str | Path) -> Log:
         channels[name] = channel(name, np.arange(n) / float(rate), values, unit, where)
         at = nxt
     if not channels:
-        raise LoggerError(f"{where}: no channels")
+        raise LoggerError(f"{where}: no channels (the header lists {count}, the first block is at byte {first})")
     return Log(where, "motec-ld", channels, meta)

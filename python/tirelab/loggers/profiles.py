@@ -14,7 +14,7 @@ import numpy as np
 import yaml
 
 from ..errors import LoggerError
-from .log import Log
+from .log import Log, channel, si_of
 
 #: Each role: its SI unit and what positive means in tirelab (ISO 8855: x
 #: forward, y left, z up; docs/conventions.md). A profile's `sign: -1` says
@@ -57,9 +57,12 @@ class Profile:
     source: str
 
     @classmethod
-    def load(cls, name_or_path: str | Path) -> "Profile":
+    def load(cls, name_or_path: str | Path, _chain: tuple[Path, ...] = ()) -> "Profile":
         """A shipped profile by name (`aim`, `motec`, `2d`, `tirelab`) or a YAML file."""
         path = _profile_path(name_or_path)
+        if path.resolve() in _chain:
+            raise LoggerError(f"{path}: extends itself (through {' -> '.join(p.name for p in _chain)})")
+        _chain = (*_chain, path.resolve())
         where = str(path)
         try:
             raw = yaml.safe_load(path.read_text(encoding="utf-8"))
@@ -75,10 +78,8 @@ class Profile:
         roles: dict[str, Role] = {}
         if raw.get("extends") is not None:
             parent = str(raw["extends"])
-            if Path(parent).suffix == "" and not (path.parent / parent).exists():
-                roles.update(cls.load(parent).roles)
-            else:
-                roles.update(cls.load(path.parent / parent).roles)
+            shipped = Path(parent).suffix == "" and not (path.parent / parent).exists()
+            roles.update(cls.load(parent if shipped else path.parent / parent, _chain).roles)
         channels = raw.get("channels")
         if not isinstance(channels, dict) or (not channels and not roles):
             raise LoggerError(f"{where}: 'channels' must map roles ({', '.join(ROLES)}) to channel names")
@@ -97,12 +98,10 @@ class Profile:
             if not isinstance(names, list) or not names or not all(isinstance(n, str) and n.strip() for n in names):
                 raise LoggerError(f"{where}: {key}.names: a channel name or a non-empty list of names")
             sign = spec.get("sign", 1)
-            if sign not in (1, -1):
+            if isinstance(sign, bool) or sign not in (1, -1):
                 raise LoggerError(f"{where}: {key}.sign: {sign!r}: 1 (tirelab's sense: {ROLES[role][1]}) or -1")
             unit = spec.get("unit")
             if unit is not None:
-                from .log import si_of
-
                 known = si_of(str(unit))
                 if known is None or known[0] != ROLES[role][0]:
                     raise LoggerError(f"{where}: {key}.unit: '{unit}' is not a unit of {ROLES[role][0]}")
@@ -178,14 +177,15 @@ class Match:
             want = ROLES[role][0]
             unit = c.unit
             if unit == "1" and not c.logger_unit.strip() and self.profile.roles[role].unit is not None:
-                from .log import channel
-
                 c = chans[role] = channel(c.name, c.t, c.values, self.profile.roles[role].unit, self.log.source)
                 unit = c.unit
             if unit != want:
-                given = c.logger_unit or "no unit"
-                raise LoggerError(f"{self.log.source}: channel '{c.name}' ({role}): {given} is not a unit of {want}"
-                                  f"; say the unit in the profile ({self.profile.name}: channels.{role}.unit)")
+                if c.logger_unit.strip():
+                    raise LoggerError(f"{self.log.source}: channel '{c.name}' ({role}): its unit '{c.logger_unit}' is "
+                                      f"not a unit of {want}: not a {role} channel (name another in profile "
+                                      f"'{self.profile.name}', channels.{role}.names)")
+                raise LoggerError(f"{self.log.source}: channel '{c.name}' ({role}) has no unit: give it in profile "
+                                  f"'{self.profile.name}' (channels.{role}.unit, a unit of {want})")
         gaps = []
         start = max(float(c.t[np.isfinite(c.values)][0]) if np.isfinite(c.values).any() else math.inf
                     for c in chans.values())
@@ -216,7 +216,7 @@ class Match:
                 gaps.append(gap)
             values[role] = self.profile.roles[role].sign * np.interp(t, tt, vv)
         mapped = Mapped(self, t, values, gaps)
-        check_signs(mapped)
+        mapped.signs = check_signs(mapped)
         return mapped
 
 
@@ -228,6 +228,8 @@ class Mapped:
     t: np.ndarray
     values: dict[str, np.ndarray]
     gaps: list[Gap] = field(default_factory=list)
+    #: What the sign check found (or why it could not check).
+    signs: str = ""
 
     def __contains__(self, role: str) -> bool:
         return role in self.values
@@ -252,44 +254,73 @@ SIGN_ROWS = 20
 DISAGREE = 0.8
 
 
-def check_signs(mapped: "Mapped") -> None:
-    """Lean, lateral acceleration and yaw rate must agree: in tirelab's signs
-    a left turn has lean < 0, lateral acceleration > 0 and yaw rate > 0. A
-    channel that disagrees with the two others, or one of a disagreeing
-    pair, is named, with the profile key that flips it."""
-    turning = {"lean": -1.0, "lateral_acceleration": 1.0, "yaw_rate": 1.0}  # the sign each has turning left
-    have = [r for r in turning if r in mapped]
+def gps_yaw_rate(mapped: "Mapped") -> np.ndarray | None:
+    """The yaw rate the GPS track gives (its heading's rate, rad/s, positive
+    turning left), where latitude and longitude are mapped: a sign reference
+    no profile can flip."""
+    if "latitude" not in mapped or "longitude" not in mapped:
+        return None
+    lat, lon = mapped["latitude"], mapped["longitude"]
+    x = np.cos(np.mean(lat)) * (lon - lon[0])
+    y = lat - lat[0]
+    heading = np.unwrap(np.arctan2(np.gradient(y), np.gradient(x)))
+    return np.gradient(heading, mapped.t)
+
+
+def check_signs(mapped: "Mapped") -> str:
+    """Lean, lateral acceleration and yaw rate must agree with each other and
+    with the GPS track's turning, where it is logged: in tirelab's signs a
+    left turn has lean < 0, lateral acceleration > 0 and yaw rate > 0. A
+    channel that disagrees with the others, or one of a disagreeing pair, is
+    named, with the profile key that flips it. Returns what was checked, or
+    why nothing could be."""
+    turning = {"lean": -1.0, "lateral_acceleration": 1.0, "yaw_rate": 1.0, "GPS track": 1.0}
+    values = {r: mapped[r] for r in ("lean", "lateral_acceleration", "yaw_rate") if r in mapped}
+    if (gps := gps_yaw_rate(mapped)) is not None:
+        values["GPS track"] = gps
+    have = list(values)
     if len(have) < 2:
-        return
+        return (f"signs not checked: {' '.join(have) or 'no lateral channel'} alone (a lean, lateral acceleration, "
+                "yaw rate or GPS position channel would check it)")
     moving = mapped["speed"] > SIGN_MIN_SPEED if "speed" in mapped else np.ones(len(mapped.t), bool)
+    clear = {**CLEAR, "GPS track": CLEAR["yaw_rate"]}
     verdict = {}
     for i, a in enumerate(have):
         for b in have[i + 1:]:
-            rows = moving & (np.abs(mapped[a]) > CLEAR[a]) & (np.abs(mapped[b]) > CLEAR[b])
+            rows = moving & (np.abs(values[a]) > clear[a]) & (np.abs(values[b]) > clear[b])
             if rows.sum() < SIGN_ROWS:
                 continue
-            differ = np.mean(np.sign(turning[a] * mapped[a][rows]) != np.sign(turning[b] * mapped[b][rows]))
+            differ = np.mean(np.sign(turning[a] * values[a][rows]) != np.sign(turning[b] * values[b][rows]))
             verdict[(a, b)] = (float(differ), int(rows.sum()))
+    if not verdict:
+        return f"signs not checked: fewer than {SIGN_ROWS} rows of clear cornering"
     bad = {pair: v for pair, v in verdict.items() if v[0] > DISAGREE}
+    checked = ", ".join(have)
     if not bad:
-        return
+        return f"signs agree: {checked}"
     m = mapped.match
-    name = {r: f"'{m.found[r]}' ({r})" for r in have}
-    if len(verdict) == 3:
-        for r in have:
-            against = [p for p in bad if r in p]
-            others = [p for p in verdict if r not in p]
-            if len(against) == 2 and all(verdict[p][0] < 1 - DISAGREE for p in others):
-                share, rows = max(verdict[p] for p in against)
-                raise LoggerError(f"{m.log.source}: channel {name[r]} looks flipped: its sign disagrees with the "
-                                  f"two other cornering channels on {100 * share:.0f} % of {rows} cornering rows "
-                                  f"(flip it with sign: -1 under channels.{r} of profile '{m.profile.name}')")
+    name = {r: f"'{m.found[r]}' ({r})" if r in m.found else "the GPS track" for r in have}
+    for r in have:
+        against = [p for p in bad if r in p]
+        mine = [p for p in verdict if r in p]
+        others = [p for p in verdict if r not in p]
+        alone_against_gps = "GPS track" in have and len(have) == 2 and r != "GPS track"  # the track's turning cannot be flipped
+        if against and len(against) == len(mine) and (alone_against_gps or (
+                others and all(verdict[p][0] < 1 - DISAGREE for p in others))):
+            share, rows = max(verdict[p] for p in against)
+            if r == "GPS track":
+                raise LoggerError(f"{m.log.source}: the GPS track turns the other way than {', '.join(have[:-1])} on "
+                                  f"{100 * share:.0f} % of {rows} cornering rows: latitude and longitude swapped?")
+            raise LoggerError(f"{m.log.source}: channel {name[r]} looks flipped: its sign disagrees with "
+                              f"{'the GPS track' if alone_against_gps else 'the other cornering channels'} on "
+                              f"{100 * share:.0f} % of {rows} cornering rows "
+                              f"(flip it with sign: -1 under channels.{r} of profile '{m.profile.name}')")
     (a, b), (share, rows) = max(bad.items(), key=lambda kv: kv[1][0])
-    third = [r for r in turning if r not in (a, b)]
-    raise LoggerError(f"{m.log.source}: channels {name[a]} and {name[b]} disagree in sign on {100 * share:.0f} % of "
+    third = [r for r in ("lean", "lateral_acceleration", "yaw_rate") if r not in (a, b)]
+    hint = f"a {third[0]} or GPS channel would tell which; " if len(have) == 2 else ""
+    raise LoggerError(f"{m.log.source}: {name[a]} and {name[b]} disagree in sign on {100 * share:.0f} % of "
                       f"{rows} cornering rows: one of them looks flipped (a left turn has lean < 0, lateral "
-                      f"acceleration > 0, yaw rate > 0; {'a ' + third[0] + ' channel would tell which; ' if len(have) == 2 else ''}"
-                      f"flip it with sign: -1 in profile '{m.profile.name}')")
+                      f"acceleration > 0, yaw rate > 0; {hint}flip it with sign: -1 in profile '{m.profile.name}')")
 
 
 def _profile_path(name_or_path) -> Path:

@@ -437,6 +437,23 @@ def lean_acceleration(lean, crown_radius: float = 0.0, cg_height: float = 1.0):
     return -G * arm * np.sin(lean) / (crown_radius + arm * np.cos(lean))
 
 
+def acceleration_lean(a_y, crown_radius: float = 0.0, cg_height: float = 1.0):
+    """The lean that holds `a_y` (`lean_acceleration` inverted): the
+    effective lean atan(-a_y / g) plus the crown's asin(rho sin(phi_eff) /
+    (h - rho))."""
+    eff = np.arctan2(-np.asarray(a_y, dtype=float), G)
+    return eff + np.arcsin(np.clip(crown_radius * np.sin(eff) / (cg_height - crown_radius), -1.0, 1.0))
+
+
+def crown_and_height(bike) -> tuple[float, float]:
+    """The mean crown radius of a bike's two tires and the upright height of
+    its centre of mass, m (what `lean_acceleration` takes); (0, 1) for no bike."""
+    if bike is None:
+        return 0.0, 1.0
+    crown = 0.5 * sum(bike.tires[end].spec.geometry.crown_radius for end in ("front", "rear"))
+    return crown, float(bike.centre_of_mass[1])
+
+
 def replay(trace, *, lead_in: Quantity = "20 m", bike=None) -> Maneuver:
     """A line and speed that reproduce a measured speed and lean-angle trace
     (a CSV with `t[s]`, `speed[...]`, `lean[...]`, units in the header, or a
@@ -472,11 +489,7 @@ def replay(trace, *, lead_in: Quantity = "20 m", bike=None) -> Maneuver:
     grid = np.arange(0.0, s[-1] + lead, DS)
     along = np.clip(grid - lead, 0.0, s[-1])
     speed = np.interp(along, s, v)
-    crown, height = 0.0, 1.0
-    if bike is not None:
-        crown = 0.5 * sum(bike.tires[end].spec.geometry.crown_radius for end in ("front", "rear"))
-        height = float(bike.centre_of_mass[1])
-    kappa = lean_acceleration(np.interp(along, s, lean), crown, height) / speed ** 2
+    kappa = lean_acceleration(np.interp(along, s, lean), *crown_and_height(bike)) / speed ** 2
     kappa[grid < lead] = 0.0
     x, y = _from_curvature(kappa)
     return Maneuver("replay", x, y, speed, description=f"{t[-1] - t[0]:.1f} s of trace, {s[-1]:.0f} m")
