@@ -75,7 +75,7 @@ def _delimiter(text: str, where: str) -> str:
                       "not a logger CSV export")
 
 
-def _number(text: str, comma: bool) -> float:
+def _number(text: str, comma: bool) -> float:  # one cell (a clock time's seconds)
     if comma:
         text = text.replace(",", ".")
     return float(text)
@@ -100,7 +100,30 @@ def _clock(text: str, comma: bool) -> float:
     return 3600 * int(m.group(3)) + 60 * int(m.group(4)) + _number(m.group(5), comma)
 
 
+def _first_field(line: str, delimiter: str) -> str:
+    return line.split(delimiter, 1)[0].strip().strip('"').strip()
+
+
+def _table_start(lines: list[str], delimiter: str) -> int:
+    """The index of the first line of the numbers: the first non-blank line
+    whose first field is a number (or a clock time) after which every
+    non-blank line's is too."""
+    first = None
+    for i, line in enumerate(lines):
+        if not line.strip():
+            continue
+        cell = _first_field(line, delimiter)
+        numeric = bool(_NUMBER.match(cell) or _CLOCK.match(cell))
+        if numeric and first is None:
+            first = i
+        elif not numeric:
+            first = None  # a text row after numbers: the numbers above were not the table
+    return len(lines) if first is None else first
+
+
 def read(path: str | Path, encoding: str | None = None) -> Log:
+    import pandas as pd
+
     path = Path(path)
     where = str(path)
     try:
@@ -109,18 +132,15 @@ def read(path: str | Path, encoding: str | None = None) -> Log:
         raise LoggerError(f"{where}: cannot read: {e.strerror or e}") from None
     text = decode(data, where, encoding)
     delimiter = _delimiter(text, where)
-    rows = _rows(text, delimiter)
-    n = len(rows[-2][1]) if len(rows) > 2 else len(rows[-1][1])
-    # The table: the numeric rows at the end; above them the header (and a units row).
-    first = len(rows)
-    while first > 0 and _is_numeric_row(rows[first - 1][1]):
-        first -= 1
-    data_rows = rows[first:]
-    if len(data_rows) < 2:
+    lines = text.splitlines()
+    start = _table_start(lines, delimiter)
+    data_lines = [n for n in range(start, len(lines)) if lines[n].strip()]
+    if len(data_lines) < 2:
         raise LoggerError(f"{where}: fewer than two rows of numbers under a header")
-    above = rows[:first]
+    above = _rows("\n".join(lines[:start]), delimiter)
     if not above:
         raise LoggerError(f"{where}: no header row above the numbers")
+    n = len(next(csv.reader([lines[data_lines[0]]], delimiter=delimiter, skipinitialspace=True)))
     units: list[str] | None = None
     if len(above) >= 2 and len(above[-1][1]) == n and len(above[-2][1]) == n and _looks_like_units(above[-1][1]):
         header_line, header = above[-2]
@@ -153,13 +173,32 @@ def read(path: str | Path, encoding: str | None = None) -> Log:
             if group:
                 metadata.setdefault(group[0].rstrip(":").strip(), " ".join(group[1:]))
             group = []
-    for line, fields in data_rows:
-        if len(fields) != n:
-            cut = " (the file looks cut short)" if line == data_rows[-1][0] else ""
-            raise LoggerError(f"{where}: line {line}: {len(fields)} fields, the header has {n}{cut}")
-    cells = [fields for _, fields in data_rows]
-    comma = delimiter != "," and any(_COMMA_DECIMAL.match(c) for row in cells[:50] for c in row)
-    lines = [line for line, _ in data_rows]
+    # The numbers, parsed by pandas' C reader (blank cells NaN); a column with text in it is looked at cell by cell.
+    sample = [f.strip() for k in data_lines[:50] for f in next(csv.reader([lines[k]], delimiter=delimiter))]
+    comma = delimiter != "," and any(_COMMA_DECIMAL.match(c) for c in sample)
+    block = "\n".join(lines[k] for k in data_lines)
+    # ragged rows (pandas would pad short ones): counted by their delimiters, confirmed by the csv module
+    for r in np.flatnonzero(np.array([lines[k].count(delimiter) for k in data_lines]) != n - 1):
+        got = len(next(csv.reader([lines[data_lines[r]]], delimiter=delimiter, skipinitialspace=True)))
+        if got != n:
+            cut = " (the file looks cut short)" if r == len(data_lines) - 1 else ""
+            raise LoggerError(f"{where}: line {data_lines[r] + 1}: {got} fields, the header has {n}{cut}")
+    try:
+        cells = pd.read_csv(io.StringIO(block), sep=delimiter, header=None, names=range(n), na_values=[""],
+                            keep_default_na=False, skipinitialspace=True, quotechar='"', decimal="," if comma else ".",
+                            engine="c", low_memory=False)
+    except pd.errors.ParserError as e:
+        raise LoggerError(f"{where}: {' '.join(str(e).split())}") from None
+
+    def numbers(col) -> tuple[np.ndarray, np.ndarray]:
+        """The column's numbers (NaN where blank) and where it holds text."""
+        if col.dtype.kind in "fiu":
+            return col.to_numpy(dtype=float), np.zeros(len(col), bool)
+        raw = col.astype(str).str.strip().where(col.notna(), "")
+        values = pd.to_numeric(raw.str.replace(",", ".", regex=False) if comma else raw, errors="coerce").to_numpy(dtype=float)
+        return values, (raw.to_numpy() != "") & ~np.isfinite(values)
+
+    line_of = lambda r: data_lines[r] + 1  # noqa: E731
     time_col = next((i for i, name in enumerate(names) if re.sub(r"[\s_]", "", name).casefold() in TIME_NAMES), None)
     if time_col is None:
         rate = _sample_rate(metadata)
@@ -168,39 +207,30 @@ def read(path: str | Path, encoding: str | None = None) -> Log:
         t = np.arange(len(cells)) / rate
     else:
         unit = units[time_col] or "s"
-        t = np.empty(len(cells))
-        for r, row in enumerate(cells):
-            cell = row[time_col]
-            try:
-                t[r] = _clock(cell, comma) if _CLOCK.match(cell) else _number(cell, comma)
-            except (ValueError, AttributeError):
-                raise LoggerError(f"{where}: column '{names[time_col]}', line {lines[r]}: "
-                                  f"time is not a number: {cell!r}") from None
+        t, text_cells = numbers(cells[time_col])
+        for r in np.flatnonzero(text_cells | ~np.isfinite(t)):
+            cell = str(cells[time_col].iloc[r]).strip()
+            if _CLOCK.match(cell):
+                t[r] = _clock(cell, comma)
+            else:
+                raise LoggerError(f"{where}: column '{names[time_col]}', line {line_of(r)}: "
+                                  f"time is not a number: {cell!r}")
         known = si_of(unit)
         if known is None or known[0] != "s":
             raise LoggerError(f"{where}: column '{names[time_col]}': unit '{unit}' is not a unit of time")
         t = t * known[1]
-    check_times(t, where, line_of=lambda r: lines[r])
+    check_times(t, where, line_of=line_of)
     channels, skipped = {}, []
     for i, name in enumerate(names):
         if i == time_col:
             continue
-        values = np.full(len(cells), np.nan)
-        texts = []
-        for r, row in enumerate(cells):
-            cell = row[i]
-            if not cell:
-                continue
-            try:
-                values[r] = _number(cell, comma)
-            except ValueError:
-                texts.append(r)
-        if texts and len(texts) == sum(1 for row in cells if row[i]):
+        values, text_cells = numbers(cells[i])
+        if text_cells.any() and not np.isfinite(values).any():
             skipped.append(name)  # a text column (lap names, markers): not a channel
             continue
-        if texts:
-            r = texts[0]
-            raise LoggerError(f"{where}: channel '{name}', line {lines[r]}: not a number: {cells[r][i]!r}")
+        if text_cells.any():
+            r = int(np.argmax(text_cells))
+            raise LoggerError(f"{where}: channel '{name}', line {line_of(r)}: not a number: {cells[i].iloc[r]!r}")
         channels[name] = channel(name, t, values, units[i], where)
     declared = next((v for k, v in metadata.items() if k.casefold() == "format"), "")
     fmt = FORMATS.get(declared.casefold(), "csv")
