@@ -14,8 +14,7 @@ from tirelab import _core, fmu
 from tirelab.coupled import simulate_tire
 
 fmpy = pytest.importorskip("fmpy")
-from fmpy import extract, read_model_description  # noqa: E402
-from fmpy.fmi3 import FMU3Slave  # noqa: E402
+from fmpy import read_model_description  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
 
@@ -53,49 +52,43 @@ def test_fmpy_simulates_it_and_a_parameter_reaches_the_tire(rear_fmu):
     assert runs[1.7e5]["Fy"][-1] != runs[2.1e5]["Fy"][-1]
 
 
-def test_stepped_on_the_slalom_it_matches_simulate_tire_to_1e_9(rear_fmu):
-    """The generator's 20 s slalom (rear tire): simulate_tire steps the
-    component at 1 ms at the inputs' mean over each step (their midpoint
-    value: the samples are 10 ms apart). The FMU gets the same values at the
-    same 1 ms communication steps; a thermal step's mechanics are the time
-    mean of its 100 steps' outputs, its state (grip, pressure, temperatures)
-    the last step's. The patch is left out: a step's output carries the
-    patch at that step's load, a whole-series record the thermal step's, at
-    its mean load, a different quantity by design."""
+def test_simulated_by_fmpy_on_the_slalom_it_matches_simulate_tire_to_1e_9(rear_fmu):
+    """The generator's 20 s slalom (rear tire): `simulate_tire` steps the
+    tire component at MECHANICS_DT at the inputs' mean over each step (their
+    midpoint value: the samples are 10 ms apart) and records each thermal
+    step. FMPy's `simulate_fmu` runs the FMU at communication steps of
+    MECHANICS_DT, setting the inputs at each step's start from a table: the
+    table holds at each step's start the inputs' midpoint value. A thermal
+    step's mechanics are then the time mean of its steps' outputs, its state
+    (grip, pressure, temperatures) the last step's. The patch is left out:
+    a step's output carries the patch at that step's load, a record the
+    thermal step's, at its mean load, a different quantity by design."""
+    from tirelab.coupled import DEFAULT_DT, MECHANICS_DT
+
     tire = tirelab.Tire.load("rear_180_55_ZR17")
     tel = tirelab.maneuvers.slalom(duration=20)["rear"]
     ref = simulate_tire(tire, tel, mechanics="mf", coupled=True).forces
+    h, thermal_dt = MECHANICS_DT, DEFAULT_DT["averaged"]
+    per = int(round(thermal_dt / h))
+    t, inputs = tel.data["t"].to_numpy(), list(_core.WHEEL_INPUTS)
+    starts = np.arange(int(round(t[-1] / h))) * h
+    table = np.zeros(len(starts), dtype=[("time", "f8"), *((c, "f8") for c in inputs)])
+    table["time"] = starts
+    for c in inputs:
+        table[c] = np.interp(starts + 0.5 * h, t, tel.data[c].to_numpy())
     md = read_model_description(str(rear_fmu))
-    f = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(rear_fmu)), modelIdentifier="tirelab_tire", instanceName="rear")
-    f.instantiate()
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    air = float(tel.data["T_air"].iloc[0])  # simulate_tire starts the tire at the air's temperature
-    f.setFloat64([vr["initial_temperature"], vr["initial_air_temperature"]], [air, air])
-    f.enterInitializationMode()
-    f.exitInitializationMode()
-    inputs = list(_core.WHEEL_INPUTS)
     outputs = [v.name for v in md.modelVariables if v.causality == "output" and not v.name.startswith("patch_")]
-    ivr, ovr = [vr[n] for n in inputs], [vr[n] for n in outputs]
+    air = float(tel.data["T_air"].iloc[0])  # simulate_tire starts the tire at the air's temperature
+    res = fmpy.simulate_fmu(str(rear_fmu), stop_time=float(t[-1]), output_interval=h, input=table, output=outputs,
+                            start_values={"initial_temperature": air, "initial_air_temperature": air})
+    assert len(res) == len(starts) + 1 and res["time"][1] == pytest.approx(h)
     state = np.arange(len(outputs)) >= outputs.index("grip")  # TIRE_OUTPUTS: the mechanics, then the state
-    t, cols = tel.data["t"].to_numpy(), {c: tel.data[c].to_numpy() for c in inputs}
-    rows, h = [np.array(f.getFloat64(ovr, len(ovr)))], 1e-3
-    for k in range(int(round(t[-1] / 0.1))):
-        mean = np.zeros(len(ovr))
-        for j in range(100):
-            a = k * 0.1 + j * h
-            b = (k + 1) * 0.1 if j == 99 else a + h
-            f.setFloat64(ivr, [float(np.interp(0.5 * (a + b), t, cols[c])) for c in inputs])
-            f.doStep(a, b - a)
-            mean += (b - a) / 0.1 * np.array(f.getFloat64(ovr, len(ovr)))
-        rows.append(np.where(state, np.array(f.getFloat64(ovr, len(ovr))), mean))
-    f.terminate()
-    f.freeInstance()
-    got = np.array(rows)
-    assert len(got) == len(ref)
+    n = len(ref) - 1
     for i, name in enumerate(outputs):
+        steps = res[name][1:].reshape(n, per)
+        got = np.concatenate([[res[name][0]], steps[:, -1] if state[i] else steps.mean(axis=1)])
         want = ref[name].to_numpy()
-        scale = np.max(np.abs(want))
-        assert np.max(np.abs(got[:, i] - want)) <= 1e-9 * scale, name
+        assert np.max(np.abs(got - want)) <= 1e-9 * np.max(np.abs(want)), name
     assert np.ptp(ref["T_tread_surface"]) > 2 and np.max(np.abs(ref["Fy"])) > 500  # it did something
 
 

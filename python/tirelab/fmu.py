@@ -81,7 +81,7 @@ def model_description(tire: Tire, variables: list[dict], token: str, mechanics: 
     units = _units()
 
     def unit_of(v: dict) -> str | None:
-        u = v.get("unit") or units.get(v["name"])
+        u = v.get("unit") or ("s" if v["causality"] == "independent" else units.get(v["name"]))
         return u if u in BASE_UNITS else None
 
     used = sorted({u for v in variables if (u := unit_of(v))})
@@ -114,6 +114,11 @@ def model_description(tire: Tire, variables: list[dict], token: str, mechanics: 
   <UnitDefinitions>
 {unit_defs}
   </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning"/>
+    <Category name="logStatusError"/>
+    <Category name="logStatusFatal"/>
+  </LogCategories>
   <DefaultExperiment startTime="0" stepSize="0.001"/>
   <ModelVariables>
 {chr(10).join(rows)}

@@ -11,15 +11,20 @@ use tirelab_fmu::model::{VR_INPUTS, VR_OUTPUTS};
 use tirelab_fmu::*;
 
 fn main() {
-    let dir = CString::new(format!("{}/tests/data/", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let data = format!("{}/tests/data/", env!("CARGO_MANIFEST_DIR"));
+    let dir = CString::new(data.clone()).unwrap();
+    let read = |name: &str| std::fs::read_to_string(format!("{data}{name}")).unwrap();
+    let token_given = CString::new(token(&read("thermal.json"), &read("coupled.json"))).unwrap();
     for (h, steps) in [(1e-3, 200_000usize), (0.1, 2_000)] {
         let i = unsafe {
-            fmi3InstantiateCoSimulation(c"bench".as_ptr(), c"".as_ptr(), dir.as_ptr(), false, false, false, false,
+            fmi3InstantiateCoSimulation(c"bench".as_ptr(), token_given.as_ptr(), dir.as_ptr(), false, false, false, false,
                                         std::ptr::null(), 0, std::ptr::null_mut(), None, std::ptr::null())
         };
         assert!(!i.is_null());
-        assert_eq!(fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0), OK);
-        assert_eq!(fmi3ExitInitializationMode(i), OK);
+        unsafe {
+            assert_eq!(fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0), OK);
+            assert_eq!(fmi3ExitInitializationMode(i), OK);
+        }
         let in_vr: Vec<u32> = (0..7).map(|k| VR_INPUTS + k).collect();
         let out_vr: Vec<u32> = (0..35).map(|k| VR_OUTPUTS + k).collect();
         let mut out = vec![0.0; out_vr.len()];
@@ -38,6 +43,6 @@ fn main() {
         let simulated = steps as f64 * h;
         println!("communication step {h:>5} s: {:>9.0} steps/s, {:>8.0} simulated s per wall s ({steps} steps, {wall:.2} s)",
                  steps as f64 / wall, simulated / wall);
-        fmi3FreeInstance(i);
+        unsafe { fmi3FreeInstance(i) };
     }
 }

@@ -34,6 +34,8 @@ pub struct Instance {
     name: String,
     env: *mut c_void,
     log: LogMessage,
+    /// After a panic (fmi3Fatal) only fmi3FreeInstance is allowed.
+    fatal: bool,
 }
 
 impl Instance {
@@ -44,20 +46,32 @@ impl Instance {
 
 fn say(log: LogMessage, env: *mut c_void, name: &str, status: Status, message: &str) {
     if let Some(log) = log {
-        let category = CString::new(if status >= ERROR { "logStatusError" } else { "logStatusWarning" }).unwrap();
+        let category = match status {
+            FATAL => c"logStatusFatal",
+            ERROR => c"logStatusError",
+            _ => c"logStatusWarning",
+        };
         let text = CString::new(format!("{name}: {message}").replace('\0', " ")).unwrap();
         // SAFETY: the importer's callback, given its own environment and NUL-terminated strings
         unsafe { log(env, status, category.as_ptr(), text.as_ptr()) };
     }
 }
 
-/// Runs `f` on the instance; an error is logged as `fmi3Error`, a panic as `fmi3Fatal`.
-fn with(instance: *mut c_void, what: &str, f: impl FnOnce(&mut Instance) -> Result<(), String>) -> Status {
+/// Runs `f` on the instance; an error is logged as `fmi3Error`, a panic as
+/// `fmi3Fatal`, after which the instance refuses all but being freed.
+///
+/// # Safety
+/// `instance` null, or one `fmi3InstantiateCoSimulation` returned and not yet freed.
+unsafe fn with(instance: *mut c_void, what: &str, f: impl FnOnce(&mut Instance) -> Result<(), String>) -> Status {
     if instance.is_null() {
         return ERROR;
     }
-    // SAFETY: a non-null instance is one fmi3InstantiateCoSimulation returned and not yet freed
+    // SAFETY: the caller's promise
     let inst = unsafe { &mut *(instance as *mut Instance) };
+    if inst.fatal {
+        inst.say(FATAL, &format!("{what}: the instance had a fatal error: free it"));
+        return FATAL;
+    }
     match catch_unwind(AssertUnwindSafe(|| f(inst))) {
         Ok(Ok(())) => OK,
         Ok(Err(message)) => {
@@ -65,6 +79,7 @@ fn with(instance: *mut c_void, what: &str, f: impl FnOnce(&mut Instance) -> Resu
             ERROR
         }
         Err(_) => {
+            inst.fatal = true;
             inst.say(FATAL, &format!("{what}: internal error in the core, please report it"));
             FATAL
         }
@@ -94,9 +109,11 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3SetDebugLogging(instance: *mut c_void, _on: bool, _n: usize, _categories: *const *const c_char) -> Status {
-    with(instance, "fmi3SetDebugLogging", |_| Ok(()))
+pub unsafe extern "C" fn fmi3SetDebugLogging(instance: *mut c_void, _on: bool, _n: usize, _categories: *const *const c_char) -> Status {
+    unsafe { with(instance, "fmi3SetDebugLogging", |_| Ok(())) }
 }
 
 /// # Safety
@@ -104,7 +121,7 @@ pub extern "C" fn fmi3SetDebugLogging(instance: *mut c_void, _on: bool, _n: usiz
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instance_name: *const c_char,
-    _token: *const c_char,
+    token_given: *const c_char,
     resource_path: *const c_char,
     _visible: bool,
     _logging_on: bool,
@@ -118,6 +135,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> *mut c_void {
     let name = unsafe { text(instance_name) };
     let dir = unsafe { text(resource_path) };
+    let given = unsafe { text(token_given) };
     let made = catch_unwind(|| {
         if event_mode_used {
             return Err("event mode is not supported (the tire has no events)".to_string());
@@ -125,10 +143,16 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         if dir.is_empty() {
             return Err("no resource path: the tire's configs are in the FMU's resources".to_string());
         }
-        Fmu::from_resources(&PathBuf::from(&dir))
+        let dir = PathBuf::from(&dir);
+        let fmu = Fmu::from_resources(&dir)?;
+        let expected = token(&read(&dir, "thermal.json")?, &read(&dir, "coupled.json")?);
+        if given != expected {
+            return Err(format!("instantiation token {given} is not this FMU's {expected}: the model description and the resources do not belong together"));
+        }
+        Ok(fmu)
     });
     match made {
-        Ok(Ok(fmu)) => Box::into_raw(Box::new(Instance { fmu, name, env, log })) as *mut c_void,
+        Ok(Ok(fmu)) => Box::into_raw(Box::new(Instance { fmu, name, env, log, fatal: false })) as *mut c_void,
         Ok(Err(message)) => {
             say(log, env, &name, ERROR, &format!("fmi3InstantiateCoSimulation: {message}"));
             std::ptr::null_mut()
@@ -140,16 +164,20 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     }
 }
 
+/// # Safety
+/// Strings NUL-terminated or null; `log` a valid callback or null.
 #[no_mangle]
-pub extern "C" fn fmi3InstantiateModelExchange(
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     name: *const c_char, _t: *const c_char, _r: *const c_char, _v: bool, _l: bool, env: *mut c_void, log: LogMessage,
 ) -> *mut c_void {
     say(log, env, &unsafe { text(name) }, ERROR, "model exchange is not supported: this FMU is co-simulation only");
     std::ptr::null_mut()
 }
 
+/// # Safety
+/// Strings NUL-terminated or null; `log` a valid callback or null.
 #[no_mangle]
-pub extern "C" fn fmi3InstantiateScheduledExecution(
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     name: *const c_char, _t: *const c_char, _r: *const c_char, _v: bool, _l: bool, env: *mut c_void, log: LogMessage,
     _clock: *const c_void, _lock: *const c_void, _unlock: *const c_void,
 ) -> *mut c_void {
@@ -157,45 +185,62 @@ pub extern "C" fn fmi3InstantiateScheduledExecution(
     std::ptr::null_mut()
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
+pub unsafe extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
     if !instance.is_null() {
         // SAFETY: an instance from fmi3InstantiateCoSimulation, freed once
         drop(unsafe { Box::from_raw(instance as *mut Instance) });
     }
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3EnterInitializationMode(
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
     instance: *mut c_void, _tolerance_defined: bool, _tolerance: f64, start_time: f64, _stop_defined: bool, _stop: f64,
 ) -> Status {
-    with(instance, "fmi3EnterInitializationMode", |i| i.fmu.enter_initialization(start_time))
+    unsafe { with(instance, "fmi3EnterInitializationMode", |i| i.fmu.enter_initialization(start_time)) }
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Status {
-    with(instance, "fmi3ExitInitializationMode", |i| i.fmu.exit_initialization())
+pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Status {
+    unsafe { with(instance, "fmi3ExitInitializationMode", |i| i.fmu.exit_initialization()) }
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Status {
-    with(instance, "fmi3EnterStepMode", |i| match i.fmu.mode() {
-        model::Mode::Step => Ok(()),
-        mode => Err(format!("in mode {mode:?}")),
-    })
+pub unsafe extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Status {
+    // without event mode the FMU is in step mode after initialization: entering it again is a no-op
+    unsafe {
+        with(instance, "fmi3EnterStepMode", |i| match i.fmu.mode() {
+            model::Mode::Step => Ok(()),
+            mode => Err(format!("in mode {mode:?}")),
+        })
+    }
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3Terminate(instance: *mut c_void) -> Status {
-    with(instance, "fmi3Terminate", |i| {
-        i.fmu.terminate();
-        Ok(())
-    })
+pub unsafe extern "C" fn fmi3Terminate(instance: *mut c_void) -> Status {
+    unsafe {
+        with(instance, "fmi3Terminate", |i| {
+            i.fmu.terminate();
+            Ok(())
+        })
+    }
 }
 
+/// # Safety
+/// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
 #[no_mangle]
-pub extern "C" fn fmi3Reset(instance: *mut c_void) -> Status {
-    with(instance, "fmi3Reset", |i| i.fmu.reset())
+pub unsafe extern "C" fn fmi3Reset(instance: *mut c_void) -> Status {
+    unsafe { with(instance, "fmi3Reset", |i| i.fmu.reset()) }
 }
 
 /// # Safety
@@ -203,7 +248,7 @@ pub extern "C" fn fmi3Reset(instance: *mut c_void) -> Status {
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFloat64(instance: *mut c_void, vr: *const u32, nvr: usize, values: *mut f64, n_values: usize) -> Status {
     let refs = unsafe { slice(vr, nvr) };
-    with(instance, "fmi3GetFloat64", |i| {
+    let fill = |i: &mut Instance| {
         if n_values != refs.len() {
             return Err(format!("{} value references, room for {n_values} values", refs.len()));
         }
@@ -213,7 +258,8 @@ pub unsafe extern "C" fn fmi3GetFloat64(instance: *mut c_void, vr: *const u32, n
             unsafe { *values.add(k) = v };
         }
         Ok(())
-    })
+    };
+    unsafe { with(instance, "fmi3GetFloat64", fill) }
 }
 
 /// # Safety
@@ -221,12 +267,14 @@ pub unsafe extern "C" fn fmi3GetFloat64(instance: *mut c_void, vr: *const u32, n
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFloat64(instance: *mut c_void, vr: *const u32, nvr: usize, values: *const f64, n_values: usize) -> Status {
     let (refs, vals) = unsafe { (slice(vr, nvr), slice(values, n_values)) };
-    with(instance, "fmi3SetFloat64", |i| {
-        if vals.len() != refs.len() {
-            return Err(format!("{} value references, {} values", refs.len(), vals.len()));
-        }
-        refs.iter().zip(vals).try_for_each(|(&r, &v)| i.fmu.set(r, v))
-    })
+    unsafe {
+        with(instance, "fmi3SetFloat64", |i| {
+            if vals.len() != refs.len() {
+                return Err(format!("{} value references, {} values", refs.len(), vals.len()));
+            }
+            refs.iter().zip(vals).try_for_each(|(&r, &v)| i.fmu.set(r, v))
+        })
+    }
 }
 
 /// # Safety
@@ -242,7 +290,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             unsafe { *flag = false };
         }
     }
-    let status = with(instance, "fmi3DoStep", |i| i.fmu.do_step(t, h));
+    let status = unsafe { with(instance, "fmi3DoStep", |i| i.fmu.do_step(t, h)) };
     if !last_successful_time.is_null() && !instance.is_null() {
         // SAFETY: as above; the instance is live
         let now = unsafe { &mut *(instance as *mut Instance) }.fmu.get(model::VR_TIME).unwrap_or(t);
@@ -302,15 +350,23 @@ pub fn token(thermal: &str, coupled: &str) -> String {
 }
 
 /// The functions of fmi3Functions.h this FMU does not support: each logs
-/// why and returns fmi3Error. Only the instance argument is declared: under
-/// the C calling convention the caller passes and clears the others.
+/// why and returns fmi3Error. Only the instance, their first argument, is
+/// declared: under the C calling conventions of the platform the FMU is
+/// built for (x86_64 System V) the caller passes and clears the others, and
+/// they are never read.
 macro_rules! unsupported {
     ($($name:ident: $why:literal),* $(,)?) => {$(
+        /// # Safety
+        /// `instance` from fmi3InstantiateCoSimulation, not yet freed (or null).
         #[no_mangle]
-        pub extern "C" fn $name(instance: *mut c_void) -> Status {
-            with(instance, stringify!($name), |_| Err($why.to_string()))
+        pub unsafe extern "C" fn $name(instance: *mut c_void) -> Status {
+            unsafe { with(instance, stringify!($name), |_| Err($why.to_string())) }
         }
     )*};
+}
+
+fn read(dir: &std::path::Path, name: &str) -> Result<String, String> {
+    std::fs::read_to_string(dir.join(name)).map_err(|e| format!("{}: {e}", dir.join(name).display()))
 }
 
 unsupported! {

@@ -22,13 +22,18 @@ fn resources() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data")
 }
 
-fn instantiate(dir: &str) -> *mut c_void {
+fn instantiate_with(dir: &str, token_given: &str) -> *mut c_void {
     let name = CString::new("tire").unwrap();
     let dir = CString::new(dir).unwrap();
+    let token_given = CString::new(token_given).unwrap();
     unsafe {
-        fmi3InstantiateCoSimulation(name.as_ptr(), c"{token}".as_ptr(), dir.as_ptr(), false, false, false, false,
+        fmi3InstantiateCoSimulation(name.as_ptr(), token_given.as_ptr(), dir.as_ptr(), false, false, false, false,
                                     std::ptr::null(), 0, std::ptr::null_mut(), Some(logger), std::ptr::null())
     }
+}
+
+fn instantiate(dir: &str) -> *mut c_void {
+    instantiate_with(dir, &token(THERMAL, COUPLED))
 }
 
 fn get(i: *mut c_void, vr: u32) -> f64 {
@@ -62,8 +67,8 @@ fn the_fmu_steps_the_tire_component_and_names_its_variables() {
     assert!(!i.is_null());
     assert_eq!(set(i, VR_PARAMETERS + 2, 1.7e5), OK); // inflation_pressure, gauge
     assert_eq!(set(i, VR_PARAMETERS, 330.0), OK); // initial_temperature
-    assert_eq!(fmi3EnterInitializationMode(i, false, 0.0, 2.0, false, 0.0), OK);
-    assert_eq!(fmi3ExitInitializationMode(i), OK);
+    assert_eq!(unsafe { fmi3EnterInitializationMode(i, false, 0.0, 2.0, false, 0.0) }, OK);
+    assert_eq!(unsafe { fmi3ExitInitializationMode(i) }, OK);
     let mut thermal: serde_json::Value = serde_json::from_str(THERMAL).unwrap();
     thermal["initial_temperature"] = serde_json::json!(330.0);
     thermal["inner_air"]["set_pressure_abs"] = serde_json::json!(1.7e5 + 101325.0);
@@ -90,7 +95,7 @@ fn the_fmu_steps_the_tire_component_and_names_its_variables() {
     }
     assert!((get(i, VR_TIME) - 3.5).abs() < 1e-12);
     assert!(get(i, at("Fy")).abs() > 100.0 && get(i, at("T_tread_surface")) != 330.0);
-    fmi3FreeInstance(i);
+    unsafe { fmi3FreeInstance(i) };
 }
 
 /// What FMI forbids or the tire cannot take is fmi3Error with a message,
@@ -106,8 +111,8 @@ fn bad_calls_are_errors_that_say_why() {
     assert!(said("value reference 100 is not an input or a parameter"));
     assert_eq!(step(i, 0.0, 1e-3), ERROR);
     assert!(said("fmi3DoStep in mode Instantiated"));
-    assert_eq!(fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0), OK);
-    assert_eq!(fmi3ExitInitializationMode(i), OK);
+    assert_eq!(unsafe { fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0) }, OK);
+    assert_eq!(unsafe { fmi3ExitInitializationMode(i) }, OK);
     assert_eq!(set(i, VR_PARAMETERS + 3, 2e-3), ERROR);
     assert!(said("parameter mechanics_dt is fixed"));
     assert_eq!(set(i, VR_PARAMETERS + 4, 0.8), OK); // road_grip is tunable
@@ -116,13 +121,15 @@ fn bad_calls_are_errors_that_say_why() {
     assert_eq!(set(i, VR_INPUTS, f64::NAN), ERROR);
     assert!(said("input Fz: NaN is not a finite number"));
     assert_eq!(step(i, 0.0, 1e-3), OK); // Fz 0: the wheel in the air, a normal case
-    assert_eq!(fmi3EnterEventMode(i), ERROR);
+    assert_eq!(unsafe { fmi3EnterEventMode(i) }, ERROR);
     assert!(said("fmi3EnterEventMode: event mode is not supported"));
-    assert_eq!(fmi3Reset(i), OK);
+    assert_eq!(unsafe { fmi3Reset(i) }, OK);
     assert_eq!(get(i, VR_PARAMETERS + 4), 1.0);
-    fmi3FreeInstance(i);
+    unsafe { fmi3FreeInstance(i) };
     assert!(instantiate("/nonexistent/").is_null());
     assert!(said("fmi3InstantiateCoSimulation: /nonexistent/thermal.json"));
+    assert!(instantiate_with(&resources().display().to_string(), "{00000000-0000-0000-0000-000000000000}").is_null());
+    assert!(said("is not this FMU's"));
 }
 
 /// A config the core refuses is named in the description's error.
