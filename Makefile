@@ -19,12 +19,13 @@ $(STAMP): $(PY) $(SOURCES)
 	$(MAKE) --no-print-directory fmu
 	touch $(STAMP)
 
-# The FMU's native library (crates/tirelab-fmu), where `tirelab fmu export` takes it from.
+# The FMU's native library (crates/tirelab-fmu), where `tirelab fmu export` takes it from
+# (cargo's target folder asked of cargo: CARGO_TARGET_DIR may move it).
 FMU_LIB := python/tirelab/data/fmu/tirelab_tire.so
 fmu:
 	cargo build --release --quiet -p tirelab-fmu
 	mkdir -p $(dir $(FMU_LIB))
-	cp target/release/libtirelab_fmu.so $(FMU_LIB)
+	cp "$$(cargo metadata --format-version 1 --no-deps | $(PYTHON) -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')/release/libtirelab_fmu.so" $(FMU_LIB)
 
 demo: $(STAMP)
 	$(VENV)/bin/tirelab demo --out demo-out
