@@ -1942,6 +1942,45 @@ mod tests {
     }
 
     #[test]
+    fn the_mf62_loaded_radius_is_the_root_of_a_nearly_quadratic_load_law() {
+        // Without the load's Fx, Fy and speed terms (Q_FCX = Q_FCY = Q_V2 = 0),
+        // at NOMPRES and zero camber, MF 6.2's load law is Fz = (Q_FZ1 u +
+        // Q_FZ2 u^2) FNOMIN with u = (R_omega - Rl) / R0, whose root is u =
+        // 2 (Fz / FNOMIN) / (Q_FZ1 + sqrt(Q_FZ1^2 + 4 Q_FZ2 Fz / FNOMIN)).
+        // Q_FZ2 = 84.5, just under (Cz R0 / FNOMIN)^2 / 4 = 84.56 of the
+        // sample, leaves Q_FZ1 = 0.49: the law is nearly a parabola, so
+        // strongly convex that the plain false position (the end at half the
+        // radius never moved, its value never halved) creeps to the root by a
+        // few parts in a thousand a step and is still 1e-6 m or more short of
+        // it after the solve's 200 steps at loads of a few newtons; Illinois'
+        // halving meets it in about a dozen. The solve stops at |Fz(Rl) - Fz|
+        // <= 1e-9 FNOMIN, so Rl is within 1e-9 FNOMIN / (dFz/drho) of the root
+        // (dFz/drho = (Q_FZ1 + 2 Q_FZ2 u) FNOMIN / R0), 1 to 50 N and 0.5 to
+        // 1.5 FNOMIN; R_omega = R0 (Q_RE0 + Q_V1 (omega R0 / V0)^2).
+        let mut p = MfParams::from_json(include_str!("../../../../tests/data/mfeval/MagicFormula62_Parameters.json")).unwrap();
+        p.q_fz2 = 84.5;
+        p.q_fcx = 0.0;
+        p.q_fcy = 0.0;
+        p.q_v2 = 0.0;
+        let mf = MagicFormula::new(p.clone()).unwrap();
+        let (r0, f0) = (p.unloaded_radius, p.fnomin);
+        let q_fz1 = ((p.vertical_stiffness * r0 / f0).powi(2) - 4.0 * p.q_fz2).sqrt();
+        assert!((q_fz1 - 0.486).abs() < 1e-3, "Q_FZ1 {q_fz1}");
+        for fz in [1.0, 5.0, 20.0, 50.0, 3376.0, 6752.0, 10128.0] {
+            for (kappa, alpha, vx) in [(0.0, 0.0, 10.0), (0.05, -0.08, 25.0)] {
+                let u = MfInput { fz, kappa, alpha, gamma: 0.0, vx, pressure: p.nompres, omega: None };
+                let o = mf.evaluate(&u, Mode { limits: true, alpha_star: false });
+                let r_omega = r0 * (p.q_re0 + p.q_v1 * (o.omega * r0 / p.longvl).powi(2));
+                let q = 2.0 * (fz / f0) / (q_fz1 + (q_fz1 * q_fz1 + 4.0 * p.q_fz2 * fz / f0).sqrt());
+                let rl = r_omega - q * r0;
+                let tol = 1e-9 * f0 / ((q_fz1 + 2.0 * p.q_fz2 * q) * f0 / r0) + 1e-15 * r0;
+                let e = (o.rl - rl).abs();
+                assert!(e <= tol, "Fz {fz}, Vx {vx}: Rl {} vs {rl}, off by {e:.2e} m (tolerance {tol:.2e})", o.rl);
+            }
+        }
+    }
+
+    #[test]
     fn relaxation_starts_in_the_steady_state_of_its_first_input() {
         // The lag starts where the wheel is (kappa'(0) = kappa(0), alpha'(0) =
         // alpha(0), a steady-state start): the first step returns its input's
