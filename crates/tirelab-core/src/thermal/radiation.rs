@@ -153,4 +153,18 @@ mod tests {
         let none = OutsideExchange { t_convective: 300.0, ..Default::default() };
         assert_eq!((none.h(), none.sink(), none.split(0.0, 1.0)), (0.0, 300.0, (0.0, 0.0)));
     }
+
+    /// The split over an exposed area other than 1 m^2: faces of 0.2 and 0.6
+    /// m^2 at 340 and 360 K, h_c 40 towards 300 K, h_r 7 towards 280 K. By
+    /// hand, convection 0.2 x 40 x (-40) + 0.6 x 40 x (-60) = -1760 W and
+    /// radiation 0.2 x 7 x (-60) + 0.6 x 7 x (-80) = -420 W, whose sum -2180 W
+    /// the combined film carries through the 0.8 m^2.
+    #[test]
+    fn the_split_scales_the_exchange_term_with_the_exposed_area() {
+        let x = OutsideExchange { convective: 40.0, t_convective: 300.0, radiative: 7.0, t_radiant: 280.0, emissivity: 0.0 };
+        let combined: f64 = [(0.2, 340.0), (0.6, 360.0)].iter().map(|(a, t)| a * x.h() * (x.sink() - t)).sum();
+        assert!((combined + 2180.0).abs() < 1e-9, "{combined}");
+        let (c, r) = x.split(-2180.0, 0.8);
+        assert!((c + 1760.0).abs() < 1e-9 && (r + 420.0).abs() < 1e-9, "{c} {r}");
+    }
 }
