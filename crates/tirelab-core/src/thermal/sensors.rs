@@ -147,4 +147,30 @@ mod tests {
         assert!(flash(q, tc, 0.01, e) < peak);
         assert_eq!((flash(0.0, tc, 0.0, e), flash(q, 0.0, 0.0, e)), (0.0, 0.0));
     }
+
+    /// Beyond the node centres the probe extrapolates from the two nearest,
+    /// whatever the number of nodes: of centres at 0.5, 1.5, 3, 5 and 7.5
+    /// mm at 310, 320, 330, 340 and 345 K, a tip at 10 mm reads 345 + 5 x
+    /// 2.5 / 2.5 = 350 K and one at the surface 310 - 10 x 0.5 / 1 = 305 K;
+    /// two nodes at 1 and 3 mm, 310 and 330 K, give 320 K at 2 mm, 300 K at
+    /// the surface and 340 K at 4 mm.
+    #[test]
+    fn the_probe_extrapolates_from_the_two_nearest_centres() {
+        let depths = [0.5e-3, 1.5e-3, 3.0e-3, 5.0e-3, 7.5e-3];
+        let temps = [310.0, 320.0, 330.0, 340.0, 345.0];
+        assert!((needle_probe(&depths, &temps, 10e-3) - 350.0).abs() < 1e-9);
+        assert!((needle_probe(&depths, &temps, 0.0) - 305.0).abs() < 1e-9);
+        assert_eq!(probe_weights(&depths, 10e-3).0, 3);
+        let (d2, t2) = ([1e-3, 3e-3], [310.0, 330.0]);
+        for (d, t) in [(2e-3, 320.0), (0.0, 300.0), (4e-3, 340.0)] {
+            assert!((needle_probe(&d2, &t2, d) - t).abs() < 1e-9, "{d}: {}", needle_probe(&d2, &t2, d));
+        }
+    }
+
+    /// A flux out of the rubber (q < 0) is no passage's heating: no flash.
+    #[test]
+    fn no_flash_without_heating() {
+        assert_eq!(flash(-2e5, 3e-3, 0.0, 754.0), 0.0);
+        assert_eq!(flash(-2e5, 3e-3, 0.01, 754.0), 0.0);
+    }
 }
