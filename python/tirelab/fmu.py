@@ -17,13 +17,13 @@ import ctypes
 import json
 import os
 import platform
-import tempfile
 import zipfile
 from importlib import resources
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 from .errors import OutputError, ParameterError, TirelabError
+from .files import written_whole
 from .tire import Tire
 from .units import Quantity
 
@@ -150,21 +150,11 @@ def export(tire: Tire | str, path: str | Path, *, mechanics: str = "mf", coupled
         raise OutputError(f"{path}: a folder, not a file")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as e:
-        raise OutputError(f"{path}: cannot write there: {e.strerror or e}") from None
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        with written_whole(path) as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
             z.write(library, f"binaries/{PLATFORM}/{MODEL_IDENTIFIER}.so")
             z.writestr("resources/thermal.json", thermal)
             z.writestr("resources/coupled.json", mech)
-        from .tir import default_file_mode
-
-        os.chmod(tmp, default_file_mode())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    except OSError as e:
+        raise OutputError(f"{path}: cannot write there: {e.strerror or e}") from None
     return path

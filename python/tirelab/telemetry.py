@@ -5,8 +5,6 @@ validated (errors name the file, the channel and the row)."""
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +12,7 @@ import pandas as pd
 
 from .contract import INPUT_CHANNELS
 from .errors import TelemetryError, csv_problem, one_line
-from .tir import default_file_mode
+from .files import written_whole
 from .units import split_label, to_si, unit_hint
 
 #: Per channel: (SI unit, lowest and highest physically possible value, SI).
@@ -192,9 +190,7 @@ class Telemetry:
         if suffix not in (".csv", ".parquet", ".pq"):
             raise TelemetryError(f"{path}: unknown telemetry format '{suffix}' (use .csv or .parquet)")
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        os.close(fd)
-        try:
+        with written_whole(path) as tmp:
             if suffix == ".csv":
                 df.to_csv(tmp, index=False, float_format="%.9g")
             else:
@@ -205,11 +201,6 @@ class Telemetry:
                 units = {c: WRITE_UNITS[c] for c in CHANNELS}
                 table = table.replace_schema_metadata({**(table.schema.metadata or {}), b"tirelab.units": json.dumps(units).encode()})
                 pq.write_table(table, tmp)
-            os.chmod(tmp, default_file_mode())
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
         return path
 
     def __len__(self) -> int:

@@ -10,14 +10,13 @@ MF-Tyre), and files are written in SI with an SI `[UNITS]` section.
 from __future__ import annotations
 
 import math
-import os
 import re
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _core
 from .errors import ParameterError
+from .files import written_whole
 from .units import ureg
 
 # Dimension of every key that has one: length L, force F, mass M, time T, angle A.
@@ -219,15 +218,8 @@ class TirFile:
             if section not in sections:
                 lines.append(f"[{section}]")
                 lines.extend(rows)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write("\n".join(lines) + "\n")
-            os.chmod(tmp, default_file_mode())
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        with written_whole(path) as tmp:
+            tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
         return path
 
 
@@ -263,14 +255,6 @@ def _dimension_factor(dim: str, factor: dict[str, float]) -> float:
 
 def _format(v) -> str:
     return f"'{v}'" if isinstance(v, str) else repr(float(v)) if v != int(v) or abs(v) >= 1e16 else str(int(v))
-
-
-def default_file_mode() -> int:
-    """The mode a file created with open() gets (0o666 less the umask):
-    what a file written through mkstemp (mode 0600) is given before its rename."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
 
 
 def _coefficient_checks(flat: dict, name) -> list[str]:

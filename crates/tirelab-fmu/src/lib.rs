@@ -17,6 +17,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
+pub use model::token;
 use model::Fmu;
 
 /// fmi3Status.
@@ -143,11 +144,9 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         if dir.is_empty() {
             return Err("no resource path: the tire's configs are in the FMU's resources".to_string());
         }
-        let dir = PathBuf::from(&dir);
-        let fmu = Fmu::from_resources(&dir)?;
-        let expected = token(&read(&dir, "thermal.json")?, &read(&dir, "coupled.json")?);
-        if given != expected {
-            return Err(format!("instantiation token {given} is not this FMU's {expected}: the model description and the resources do not belong together"));
+        let fmu = Fmu::from_resources(&PathBuf::from(&dir))?;
+        if given != fmu.token() {
+            return Err(format!("instantiation token {given} is not this FMU's {}: the model description and the resources do not belong together", fmu.token()));
         }
         Ok(fmu)
     });
@@ -311,7 +310,7 @@ pub unsafe extern "C" fn tirelab_fmu_describe(thermal: *const c_char, coupled: *
     let (thermal, coupled) = unsafe { (text(thermal), text(coupled)) };
     let result = catch_unwind(|| {
         let fmu = Fmu::new(&thermal, &coupled)?;
-        Ok::<_, String>(serde_json::json!({"variables": fmu.variables(), "token": token(&thermal, &coupled)}).to_string())
+        Ok::<_, String>(serde_json::json!({"variables": fmu.variables(), "token": fmu.token()}).to_string())
     })
     .unwrap_or_else(|_| Err("internal error in the core, please report it".to_string()));
     match result {
@@ -337,18 +336,6 @@ pub unsafe extern "C" fn tirelab_fmu_free(p: *mut c_char) {
     }
 }
 
-/// The instantiation token: the configs' 128-bit FNV-1a hash as a GUID, so
-/// that a model description and the resources it was written with belong together.
-pub fn token(thermal: &str, coupled: &str) -> String {
-    let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
-    for b in thermal.bytes().chain([0u8]).chain(coupled.bytes()) {
-        h ^= b as u128;
-        h = h.wrapping_mul(0x0000000001000000000000000000013B);
-    }
-    let x = format!("{h:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &x[0..8], &x[8..12], &x[12..16], &x[16..20], &x[20..32])
-}
-
 /// The functions of fmi3Functions.h this FMU does not support: each logs
 /// why and returns fmi3Error. Only the instance, their first argument, is
 /// declared: under the C calling conventions of the platform the FMU is
@@ -363,10 +350,6 @@ macro_rules! unsupported {
             unsafe { with(instance, stringify!($name), |_| Err($why.to_string())) }
         }
     )*};
-}
-
-fn read(dir: &std::path::Path, name: &str) -> Result<String, String> {
-    std::fs::read_to_string(dir.join(name)).map_err(|e| format!("{}: {e}", dir.join(name).display()))
 }
 
 unsupported! {

@@ -31,6 +31,18 @@ const N_PARAMETERS: usize = PARAMETERS.len();
 /// The wheel's inputs before any is set: standing, unloaded, in still air at 20 degC.
 pub const INPUT_STARTS: [f64; N_INPUTS] = [0.0, 0.0, 0.0, 0.0, 0.0, 293.15, 293.15];
 
+/// The instantiation token: the configs' 128-bit FNV-1a hash as a GUID, so
+/// that a model description and the resources it was written with belong together.
+pub fn token(thermal: &str, coupled: &str) -> String {
+    let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
+    for b in thermal.bytes().chain([0u8]).chain(coupled.bytes()) {
+        h ^= b as u128;
+        h = h.wrapping_mul(0x0000000001000000000000000000013B);
+    }
+    let x = format!("{h:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &x[0..8], &x[8..12], &x[12..16], &x[16..20], &x[20..32])
+}
+
 /// Where the instance is in FMI's state machine (co-simulation, no event mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
@@ -41,6 +53,8 @@ pub enum Mode {
 }
 
 pub struct Fmu {
+    /// The instantiation token of these configs (`token`).
+    token: String,
     thermal: Value,
     coupled: Value,
     defaults: [f64; N_PARAMETERS],
@@ -64,8 +78,7 @@ impl Fmu {
     pub fn new(thermal_json: &str, coupled_json: &str) -> Result<Self, String> {
         let thermal: Value = serde_json::from_str(thermal_json).map_err(|e| format!("thermal.json: {e}"))?;
         let coupled: Value = serde_json::from_str(coupled_json).map_err(|e| format!("coupled.json: {e}"))?;
-        let air = ["inner_air"];
-        let gauge = number(&thermal, &[air[0], "set_pressure_abs"])? - number(&thermal, &[air[0], "ambient_pressure"])?;
+        let gauge = number(&thermal, &["inner_air", "set_pressure_abs"])? - number(&thermal, &["inner_air", "ambient_pressure"])?;
         let defaults = [
             number(&thermal, &["initial_temperature"])?,
             number(&thermal, &["initial_air_temperature"])?,
@@ -74,6 +87,7 @@ impl Fmu {
             1.0,
         ];
         let mut fmu = Self {
+            token: token(thermal_json, coupled_json),
             thermal,
             coupled,
             defaults,
@@ -94,6 +108,10 @@ impl Fmu {
             std::fs::read_to_string(dir.join(name)).map_err(|e| format!("{}: {e}", dir.join(name).display()))
         };
         Self::new(&read("thermal.json")?, &read("coupled.json")?)
+    }
+
+    pub fn token(&self) -> &str {
+        &self.token
     }
 
     pub fn mode(&self) -> Mode {

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LoggerError
-from .log import Log, channel, check_times, si_of
+from .log import Log, channel, check_times, read_bytes, si_of
 
 DELIMITERS = ("\t", ";", "|", ",")
 _NUMBER = re.compile(r"^[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?$")
@@ -126,11 +126,7 @@ def read(path: str | Path, encoding: str | None = None) -> Log:
 
     path = Path(path)
     where = str(path)
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise LoggerError(f"{where}: cannot read: {e.strerror or e}") from None
-    text = decode(data, where, encoding)
+    text = decode(read_bytes(path), where, encoding)
     delimiter = _delimiter(text, where)
     lines = text.splitlines()
     start = _table_start(lines, delimiter)

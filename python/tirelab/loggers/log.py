@@ -7,6 +7,7 @@ import math
 import re
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -139,7 +140,7 @@ class Log:
         if not rates and rate is None:
             raise LoggerError(f"{self.source}: every channel has one sample: no time base")
         rate = rate or max(rates)
-        t = t0 + np.arange(int(math.floor((t1 - t0) * rate + 1e-9)) + 1) / rate
+        t = uniform_times(t0, t1, rate)
         cols = {}
         for c in chans:
             ok = np.isfinite(c.values)
@@ -158,6 +159,19 @@ class Log:
 
 def _folded(name: str) -> str:
     return re.sub(r"[\s._\-]+", "", name).casefold()
+
+
+def read_bytes(path: Path) -> bytes:
+    """A logger file's bytes; failing, one line naming it."""
+    try:
+        return path.read_bytes()
+    except OSError as e:
+        raise LoggerError(f"{path}: cannot read: {e.strerror or e}") from None
+
+
+def uniform_times(start: float, end: float, rate: float) -> np.ndarray:
+    """Times from `start` every 1 / `rate` s up to `end` (within round-off)."""
+    return start + np.arange(int(math.floor((end - start) * rate + 1e-9)) + 1) / rate
 
 
 def channel(name: str, t: np.ndarray, raw: np.ndarray, logger_unit: str, where: str) -> Channel:

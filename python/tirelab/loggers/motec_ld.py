@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LoggerError
-from .log import Log, channel
+from .log import Log, channel, read_bytes
 
 MARKER = 0x40
 HEADER_SIZE = 1762
@@ -43,10 +43,7 @@ def _text(raw: bytes) -> str:
 def read(path: str | Path) -> Log:
     path = Path(path)
     where = str(path)
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise LoggerError(f"{where}: cannot read: {e.strerror or e}") from None
+    data = read_bytes(path)
     if len(data) < HEADER_SIZE:
         raise LoggerError(f"{where}: {len(data)} bytes, shorter than a MoTeC .ld header ({HEADER_SIZE}): "
                           "truncated or not a .ld file")

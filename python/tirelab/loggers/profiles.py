@@ -14,7 +14,7 @@ import numpy as np
 import yaml
 
 from ..errors import LoggerError
-from .log import Log, channel, si_of
+from .log import Log, channel, si_of, uniform_times
 
 #: Each role: its SI unit and what positive means in tirelab (ISO 8855: x
 #: forward, y left, z up; docs/conventions.md). A profile's `sign: -1` says
@@ -198,7 +198,7 @@ class Match:
             raise LoggerError(f"{self.log.source}: the channels {', '.join(repr(c.name) for c in chans.values())} "
                               "share no stretch of time")
         rate = rate or max(c.rate for c in chans.values())
-        t = start + np.arange(int(math.floor((end - start) * rate + 1e-9)) + 1) / rate
+        t = uniform_times(start, end, rate)
         values = {}
         for role, c in chans.items():
             ok = np.isfinite(c.values)
