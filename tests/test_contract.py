@@ -25,7 +25,8 @@ from tirelab.vehicle.multibody import Multibody, wheels_config
 
 ROOTS = {"ThermalConfig": contract.ThermalConfig, "CoupledConfig": contract.CoupledConfig,
          "BrushParams": contract.BrushParams, "MfParams": contract.MfParams,
-         "WheelsConfig": contract.WheelsConfig, "BikeConfig": contract.BikeConfig}
+         "WheelsConfig": contract.WheelsConfig, "BikeConfig": contract.BikeConfig,
+         "ExperimentConfig": contract.ExperimentConfig}
 
 
 # -- a canonical form of JSON Schema ---------------------------------------------------------------------

@@ -16,7 +16,7 @@ __all__ = [
     "BRUSH_INPUTS", "BRUSH_OUTPUTS", "BrushStepper", "CoupledStepper", "ENERGY_TERMS", "INPUT_CHANNELS", "LAYER_NAMES",
     "MF_INPUTS", "MF_LIMIT_NAMES", "MF_OUTPUTS", "MF_VERTICAL_INPUTS", "MagicFormula", "MfStepper",
     "PATCH_OUTPUTS", "TIRE_OUTPUTS", "ThermalStepper", "TirePairStepper", "TireStepper", "VEHICLE_CHANNELS", "WHEEL_INPUTS", "WHEEL_TEMPERATURES", "WORK_NAMES", "Wheels", "BikeStepper",
-    "SENSOR_CHANNELS", "config_schema", "mf_parameter_names", "needle_probe",
+    "SENSOR_CHANNELS", "config_schema", "mf_parameter_names", "needle_probe", "laser_experiment",
 ]
 
 #: Input channels of the thermal and coupled steppers (a series also has `t`).
@@ -76,6 +76,7 @@ class CoupledOutputs(ThermalOutputs):
 def mf_parameter_names() -> list[str]: ...
 def config_schema() -> str: ...
 def needle_probe(depths: Sequence[float], temps: Sequence[float], depth: float) -> float: ...
+def laser_experiment(config_json: str) -> list[NDArray[np.float64]]: ...
 
 @final
 class ThermalStepper:

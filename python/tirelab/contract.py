@@ -487,3 +487,49 @@ class BikeConfig(CoreModel):
     crash_roll: float
     max_path_error: float
     record_interval: float
+
+
+# -- the laser experiment (tirelab_core::characterization::experiment) ------------------------------------
+
+class ExperimentLayer(CoreModel):
+    name: str
+    thickness: float
+    heat_capacity: float
+    conductivity: float
+    in_plane_conductivity: float | None
+    cells: int
+
+
+class Laser(CoreModel):
+    power: float
+    absorptivity: float
+    radius: float
+    profile: Literal["gaussian", "top_hat"]
+    on: float
+    off: float
+
+
+class FaceExchange(CoreModel):
+    convection: float
+    emissivity: float
+    ambient: float
+
+
+class Camera(CoreModel):
+    face: Literal["outer", "inner"]
+    pixels: list[tuple[float, float]]
+    frame_rate: float
+
+
+class ExperimentConfig(CoreModel):
+    layers: list[ExperimentLayer]
+    half_width: float
+    in_plane_cells: int
+    in_plane_growth: float
+    laser: Laser
+    outer: FaceExchange
+    inner: FaceExchange
+    initial_temperature: float
+    dt: float
+    duration: float
+    cameras: list[Camera]

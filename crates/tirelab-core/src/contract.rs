@@ -111,6 +111,7 @@ pub fn schemas() -> serde_json::Value {
         "MfParams": schemars::schema_for!(MfParams),
         "WheelsConfig": schemars::schema_for!(WheelsConfig),
         "BikeConfig": schemars::schema_for!(BikeConfig),
+        "ExperimentConfig": schemars::schema_for!(crate::characterization::ExperimentConfig),
     })
 }
 

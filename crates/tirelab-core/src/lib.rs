@@ -30,6 +30,7 @@ macro_rules! named_record {
     };
 }
 
+pub mod characterization;
 pub mod contract;
 pub mod geometry;
 pub mod inputs;

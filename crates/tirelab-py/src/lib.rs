@@ -7,7 +7,7 @@
 //! as mappings of output name to array (`ENERGY_TERMS`, `TIRE_OUTPUTS`,
 //! ...). The stub `python/tirelab/_core.pyi` types all of it.
 
-use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -942,6 +942,26 @@ fn needle_probe(depths: Vec<f64>, temps: Vec<f64>, depth: f64) -> PyResult<f64> 
     Ok(tirelab_core::thermal::sensors::needle_probe(&depths, &temps, depth))
 }
 
+/// The laser experiment (tirelab_core::characterization) of an
+/// ExperimentConfig (JSON): each camera's frames, a (frames, pixels) array
+/// of face temperatures, K. Runs without the GIL.
+#[pyfunction]
+fn laser_experiment<'py>(py: Python<'py>, config_json: &str) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
+    use tirelab_core::characterization::{ExperimentConfig, LaserExperiment};
+    let cfg = ExperimentConfig::from_json(config_json).map_err(value_error)?;
+    let pixels: Vec<usize> = cfg.cameras.iter().map(|c| c.pixels.len()).collect();
+    let mut e = LaserExperiment::new(cfg).map_err(value_error)?;
+    let frames = py.allow_threads(|| e.run());
+    frames
+        .into_iter()
+        .zip(pixels)
+        .map(|(f, n)| {
+            let rows = if n == 0 { 0 } else { f.len() / n };
+            PyArray1::from_vec(py, f).reshape([rows, n])
+        })
+        .collect()
+}
+
 /// JSON Schema (a JSON text) of every configuration the core reads, keyed by
 /// type: ThermalConfig, CoupledConfig, BrushParams, MfParams.
 #[pyfunction]
@@ -965,6 +985,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mf_parameter_names, m)?)?;
     m.add_function(wrap_pyfunction!(config_schema, m)?)?;
     m.add_function(wrap_pyfunction!(needle_probe, m)?)?;
+    m.add_function(wrap_pyfunction!(laser_experiment, m)?)?;
     m.add("SENSOR_CHANNELS", tirelab_core::thermal::sensors::SENSOR_CHANNELS.to_vec())?;
     m.add("INPUT_CHANNELS", INPUT_CHANNELS.to_vec())?;
     m.add("WHEEL_INPUTS", WheelState::NAMES.to_vec())?;
