@@ -515,9 +515,14 @@ class FaceExchange(CoreModel):
     ambient: float
 
 
+class Pixel(CoreModel):
+    x: float
+    y: float
+
+
 class Camera(CoreModel):
     face: Literal["outer", "inner"]
-    pixels: list[tuple[float, float]]
+    pixels: list[Pixel]
     frame_rate: float
 
 

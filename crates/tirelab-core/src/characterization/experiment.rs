@@ -88,13 +88,20 @@ pub enum Face {
     Inner,
 }
 
-/// A thermal camera: the face it sees, its pixels' positions (x, y from
-/// the spot's centre, m) and its frame rate.
+/// A pixel's position on its face, from the spot's centre, m.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Pixel {
+    pub x: f64,
+    pub y: f64,
+}
+
+/// A thermal camera: the face it sees, its pixels and its frame rate.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
     pub face: Face,
-    pub pixels: Vec<[f64; 2]>,
+    pub pixels: Vec<Pixel>,
     /// Hz
     pub frame_rate: f64,
 }
@@ -192,9 +199,9 @@ impl ExperimentConfig {
         }
         for (i, c) in self.cameras.iter().enumerate() {
             positive(&format!("cameras.{i}.frame_rate"), c.frame_rate)?;
-            if let Some(p) = c.pixels.iter().find(|p| !(p[0].abs() <= self.half_width && p[1].abs() <= self.half_width)) {
+            if let Some(p) = c.pixels.iter().find(|p| !(p.x.abs() <= self.half_width && p.y.abs() <= self.half_width)) {
                 return Err(ConfigError::new(&format!("cameras.{i}.pixels"), &format!(
-                    "({}, {}) m is off the sample (half width {} m)", p[0], p[1], self.half_width)));
+                    "({}, {}) m is off the sample (half width {} m)", p.x, p.y, self.half_width)));
             }
         }
         Ok(())
@@ -528,7 +535,7 @@ impl LaserExperiment {
 
     /// The camera's reading of a face field at its pixels (bilinear between
     /// cell centres; mirrored at x = 0 and y = 0; held at the far edges).
-    pub fn sample(&self, field: &[f64], pixels: &[[f64; 2]]) -> Vec<f64> {
+    pub fn sample(&self, field: &[f64], pixels: &[Pixel]) -> Vec<f64> {
         let centres: Vec<f64> = (0..self.nx).map(|i| 0.5 * (self.xe[i] + self.xe[i + 1])).collect();
         let locate = |x: f64| -> (usize, usize, f64) {
             let x = x.abs();
@@ -544,8 +551,8 @@ impl LaserExperiment {
         pixels
             .iter()
             .map(|p| {
-                let (i0, i1, fx) = locate(p[0]);
-                let (j0, j1, fy) = locate(p[1]);
+                let (i0, i1, fx) = locate(p.x);
+                let (j0, j1, fy) = locate(p.y);
                 let at = |i: usize, j: usize| field[j * self.nx + i];
                 (1.0 - fy) * ((1.0 - fx) * at(i0, j0) + fx * at(i1, j0)) + fy * ((1.0 - fx) * at(i0, j1) + fx * at(i1, j1))
             })

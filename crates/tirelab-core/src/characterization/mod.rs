@@ -6,4 +6,4 @@
 
 pub mod experiment;
 
-pub use experiment::{Camera, ExperimentConfig, Face, LaserExperiment, LaserProfile};
+pub use experiment::{Camera, ExperimentConfig, Face, LaserExperiment, LaserProfile, Pixel};

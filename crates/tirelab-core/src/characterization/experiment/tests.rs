@@ -16,7 +16,7 @@ fn config(layers: Vec<ExperimentLayer>, n: usize, dt: f64, duration: f64) -> Exp
         initial_temperature: 300.0,
         dt,
         duration,
-        cameras: vec![Camera { face: Face::Outer, pixels: vec![[0.0, 0.0]], frame_rate: 1.0 }],
+        cameras: vec![Camera { face: Face::Outer, pixels: vec![Pixel { x: 0.0, y: 0.0 }], frame_rate: 1.0 }],
     }
 }
 
