@@ -284,8 +284,34 @@ pub struct LaserExperiment {
     kxy: Vec<f64>,
     /// Per surface cell (x, y): absorbed laser power, W.
     laser: Vec<f64>,
+    /// Per cell: rho c V, J/K. Conductances, W/K: between (i, j, k) and
+    /// (i + 1, j, k) at ((k nx + j)(nx - 1) + i) (and, the grid and the
+    /// conductivity being the same along y, between (i, j, k) and (i, j + 1,
+    /// k) at ((k nx + i)(nx - 1) + j)); between (i, j, k) and (i, j, k + 1)
+    /// at ((k nx + j) nx + i).
+    capacity: Vec<f64>,
+    g_plane: Vec<f64>,
+    g_through: Vec<f64>,
     t: Vec<f64>,
     time: f64,
+    work: Work,
+}
+
+/// What a step works in, allocated once.
+#[derive(Default)]
+struct Work {
+    g_out: Vec<f64>,
+    g_in: Vec<f64>,
+    source: Vec<f64>,
+    lx: Vec<f64>,
+    ly: Vec<f64>,
+    lz: Vec<f64>,
+    v: Vec<f64>,
+    lo: Vec<f64>,
+    di: Vec<f64>,
+    up: Vec<f64>,
+    rhs: Vec<f64>,
+    scratch: Vec<f64>,
 }
 
 impl LaserExperiment {
@@ -309,8 +335,35 @@ impl LaserExperiment {
                 laser[j * nx + i] = laser_power(&cfg.laser, xe[i], xe[i + 1], xe[j], xe[j + 1]);
             }
         }
-        let t = vec![cfg.initial_temperature; nx * nx * nz];
-        Ok(Self { cfg, xe, ze, nx, nz, cap, kz, kxy, laser, t, time: 0.0 })
+        let n = nx * nx * nz;
+        let t = vec![cfg.initial_temperature; n];
+        let width = |i: usize| xe[i + 1] - xe[i];
+        let depth = |k: usize| ze[k + 1] - ze[k];
+        let mut capacity = vec![0.0; n];
+        let mut g_plane = vec![0.0; (nx - 1) * nx * nz];
+        let mut g_through = vec![0.0; nx * nx * nz.saturating_sub(1)];
+        for k in 0..nz {
+            for j in 0..nx {
+                for i in 0..nx {
+                    capacity[(k * nx + j) * nx + i] = cap[k] * width(i) * width(j) * depth(k);
+                    if i + 1 < nx {
+                        // half cells in series: the same conductivity on both sides
+                        g_plane[(k * nx + j) * (nx - 1) + i] = width(j) * depth(k) * kxy[k] / (0.5 * (width(i) + width(i + 1)));
+                    }
+                    if k + 1 < nz {
+                        g_through[(k * nx + j) * nx + i] =
+                            width(i) * width(j) / (0.5 * depth(k) / kz[k] + 0.5 * depth(k + 1) / kz[k + 1]);
+                    }
+                }
+            }
+        }
+        let m = nx.max(nz);
+        let work = Work {
+            g_out: vec![0.0; nx * nx], g_in: vec![0.0; nx * nx], source: vec![0.0; n], lx: vec![0.0; n],
+            ly: vec![0.0; n], lz: vec![0.0; n], v: vec![0.0; n], lo: vec![0.0; m], di: vec![0.0; m],
+            up: vec![0.0; m], rhs: vec![0.0; m], scratch: vec![0.0; m],
+        };
+        Ok(Self { cfg, xe, ze, nx, nz, cap, kz, kxy, laser, capacity, g_plane, g_through, t, time: 0.0, work })
     }
 
     fn idx(&self, i: usize, j: usize, k: usize) -> usize {
@@ -385,151 +438,112 @@ impl LaserExperiment {
     /// One Douglas ADI step of `dt`.
     pub fn step(&mut self, dt: f64) {
         let (nx, nz) = (self.nx, self.nz);
-        let n = self.t.len();
         let share = self.on_share(self.time, self.time + dt);
-        // Face conductances, W/K per cell, and the affine parts (the ambient and the laser).
-        let mut g_out = vec![0.0; nx * nx];
-        let mut g_in = vec![0.0; nx * nx];
-        let mut source = vec![0.0; n];
+        let mut w = std::mem::take(&mut self.work);
+        // Face conductances cell centre -> ambient (the half cell and the film), W/K, and the
+        // affine parts: the ambient, and the laser's share g/(h + g) that reaches the cell.
+        w.source.fill(0.0);
         for j in 0..nx {
             for i in 0..nx {
                 let area = (self.xe[i + 1] - self.xe[i]) * (self.xe[j + 1] - self.xe[j]);
-                for (face, k, f, out) in [(Face::Outer, 0, &self.cfg.outer, &mut g_out), (Face::Inner, nz - 1, &self.cfg.inner, &mut g_in)] {
+                for (face, k) in [(Face::Outer, 0), (Face::Inner, nz - 1)] {
+                    let f = if face == Face::Outer { &self.cfg.outer } else { &self.cfg.inner };
                     let c = self.idx(i, j, k);
                     let h = Self::exchange(f, self.face_temperature(i, j, face, Self::exchange(f, self.t[c]), share));
                     let g = 2.0 * self.kz[k] / (self.ze[k + 1] - self.ze[k]);
-                    // conductance cell centre -> ambient through the half cell and the film
                     let gc = area * h * g / (h + g);
-                    out[j * nx + i] = gc;
-                    source[c] += gc * f.ambient;
+                    w.source[c] += gc * f.ambient;
                     if face == Face::Outer {
-                        // the laser flux enters the face condition: the share g/(h+g) reaches the cell
-                        source[c] += share * self.laser[j * nx + i] * g / (h + g);
+                        w.g_out[j * nx + i] = gc;
+                        w.source[c] += share * self.laser[j * nx + i] * g / (h + g);
+                    } else {
+                        w.g_in[j * nx + i] = gc;
                     }
                 }
             }
         }
-        let vol = |i: usize, j: usize, k: usize| {
-            (self.xe[i + 1] - self.xe[i]) * (self.xe[j + 1] - self.xe[j]) * (self.ze[k + 1] - self.ze[k])
-        };
-        // Conductance between neighbours along each direction (harmonic means).
-        let gx = |i: usize, j: usize, k: usize| {
-            // between (i, j, k) and (i + 1, j, k)
-            let (d0, d1) = (self.xe[i + 1] - self.xe[i], self.xe[i + 2] - self.xe[i + 1]);
-            let area = (self.xe[j + 1] - self.xe[j]) * (self.ze[k + 1] - self.ze[k]);
-            area / (0.5 * d0 / self.kxy[k] + 0.5 * d1 / self.kxy[k])
-        };
-        let gz = |i: usize, j: usize, k: usize| {
-            let (d0, d1) = (self.ze[k + 1] - self.ze[k], self.ze[k + 2] - self.ze[k + 1]);
-            let area = (self.xe[i + 1] - self.xe[i]) * (self.xe[j + 1] - self.xe[j]);
-            area / (0.5 * d0 / self.kz[k] + 0.5 * d1 / self.kz[k + 1])
-        };
-        // L_d u for each direction (W/K-weighted differences / capacity, K/s), and the sources.
+        let gx = |i: usize, j: usize, k: usize| self.g_plane[(k * nx + j) * (nx - 1) + i];
+        let gz = |i: usize, j: usize, k: usize| self.g_through[(k * nx + j) * nx + i];
+        // A_d u for each direction, W (the faces' exchange in z).
         let u = &self.t;
-        let mut lx = vec![0.0; n];
-        let mut ly = vec![0.0; n];
-        let mut lz = vec![0.0; n];
-        let mut capv = vec![0.0; n];
+        w.lx.fill(0.0);
+        w.ly.fill(0.0);
+        w.lz.fill(0.0);
         for k in 0..nz {
             for j in 0..nx {
                 for i in 0..nx {
                     let c = self.idx(i, j, k);
-                    capv[c] = self.cap[k] * vol(i, j, k);
                     if i + 1 < nx {
-                        let g = gx(i, j, k);
-                        let d = g * (u[self.idx(i + 1, j, k)] - u[c]);
-                        lx[c] += d;
-                        lx[self.idx(i + 1, j, k)] -= d;
+                        let d = gx(i, j, k) * (u[c + 1] - u[c]);
+                        w.lx[c] += d;
+                        w.lx[c + 1] -= d;
                     }
                     if j + 1 < nx {
-                        let g = gx(j, i, k); // the same geometry with x and y swapped
-                        let d = g * (u[self.idx(i, j + 1, k)] - u[c]);
-                        ly[c] += d;
-                        ly[self.idx(i, j + 1, k)] -= d;
+                        let d = gx(j, i, k) * (u[c + nx] - u[c]);
+                        w.ly[c] += d;
+                        w.ly[c + nx] -= d;
                     }
                     if k + 1 < nz {
-                        let g = gz(i, j, k);
-                        let d = g * (u[self.idx(i, j, k + 1)] - u[c]);
-                        lz[c] += d;
-                        lz[self.idx(i, j, k + 1)] -= d;
+                        let d = gz(i, j, k) * (u[c + nx * nx] - u[c]);
+                        w.lz[c] += d;
+                        w.lz[c + nx * nx] -= d;
                     }
                 }
             }
         }
-        for j in 0..nx {
-            for i in 0..nx {
-                let (top, bottom) = (self.idx(i, j, 0), self.idx(i, j, nz - 1));
-                lz[top] -= g_out[j * nx + i] * u[top];
-                lz[bottom] -= g_in[j * nx + i] * u[bottom];
-            }
+        for s in 0..nx * nx {
+            let bottom = (nz - 1) * nx * nx + s;
+            w.lz[s] -= w.g_out[s] * u[s];
+            w.lz[bottom] -= w.g_in[s] * u[bottom];
         }
-        // Predictor: v = u + dt/C (Lx u + Ly u + Lz u + s); then corrections
-        // (I - dt/2 C^-1 A_d) w = v - dt/2 C^-1 A_d u for d = x, y, z in turn.
-        let mut v: Vec<f64> = (0..n).map(|c| u[c] + dt / capv[c] * (lx[c] + ly[c] + lz[c] + source[c])).collect();
+        // Predictor: v = u + dt/C (A u + s); then per direction d, in turn,
+        // (I - dt/2 C^-1 A_d) w = v - dt/2 C^-1 A_d u.
+        for c in 0..u.len() {
+            w.v[c] = u[c] + dt / self.capacity[c] * (w.lx[c] + w.ly[c] + w.lz[c] + w.source[c]);
+        }
         let half = 0.5 * dt;
-        let m = nx.max(nz);
-        let (mut lo, mut di, mut up, mut rhs, mut scratch) = (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-        // x lines
-        for k in 0..nz {
-            for j in 0..nx {
-                for i in 0..nx {
-                    let c = self.idx(i, j, k);
-                    let r = half / capv[c];
-                    let gl = if i > 0 { gx(i - 1, j, k) } else { 0.0 };
-                    let gr = if i + 1 < nx { gx(i, j, k) } else { 0.0 };
-                    lo[i] = -r * gl;
-                    up[i] = -r * gr;
-                    di[i] = 1.0 + r * (gl + gr);
-                    rhs[i] = v[c] - r * lx[c];
+        let Work { lo, di, up, rhs, scratch, v, lx, ly, lz, g_out, g_in, .. } = &mut w;
+        // x lines, then y lines, then z lines
+        for pass in 0..3 {
+            let (len, lines) = if pass < 2 { (nx, nx * nz) } else { (nz, nx * nx) };
+            for line in 0..lines {
+                let cell = |m: usize| match pass {
+                    0 => line * nx + m,                                      // line = k nx + j
+                    1 => (line / nx * nx + m) * nx + line % nx,              // line = k nx + i
+                    _ => m * nx * nx + line,                                 // line = j nx + i
+                };
+                for m in 0..len {
+                    let c = cell(m);
+                    let r = half / self.capacity[c];
+                    let (gl, gr, a) = match pass {
+                        0 => {
+                            let (j, k) = (line % nx, line / nx);
+                            ((if m > 0 { gx(m - 1, j, k) } else { 0.0 }), (if m + 1 < nx { gx(m, j, k) } else { 0.0 }), lx[c])
+                        }
+                        1 => {
+                            let (i, k) = (line % nx, line / nx);
+                            ((if m > 0 { gx(m - 1, i, k) } else { 0.0 }), (if m + 1 < nx { gx(m, i, k) } else { 0.0 }), ly[c])
+                        }
+                        _ => {
+                            let (i, j) = (line % nx, line / nx);
+                            ((if m > 0 { gz(i, j, m - 1) } else { g_out[line] }),
+                             (if m + 1 < nz { gz(i, j, m) } else { g_in[line] }), lz[c])
+                        }
+                    };
+                    // the face exchange is on the diagonal only (its ambient is in the source)
+                    lo[m] = if m > 0 { -r * gl } else { 0.0 };
+                    up[m] = if m + 1 < len { -r * gr } else { 0.0 };
+                    di[m] = 1.0 + r * (gl + gr);
+                    rhs[m] = v[c] - r * a;
                 }
-                thomas(&lo[..nx], &di[..nx], &up[..nx], &mut rhs[..nx], &mut scratch[..nx]);
-                for i in 0..nx {
-                    let c = self.idx(i, j, k);
-                    v[c] = rhs[i];
-                }
-            }
-        }
-        // y lines
-        for k in 0..nz {
-            for i in 0..nx {
-                for j in 0..nx {
-                    let c = self.idx(i, j, k);
-                    let r = half / capv[c];
-                    let gl = if j > 0 { gx(j - 1, i, k) } else { 0.0 };
-                    let gr = if j + 1 < nx { gx(j, i, k) } else { 0.0 };
-                    lo[j] = -r * gl;
-                    up[j] = -r * gr;
-                    di[j] = 1.0 + r * (gl + gr);
-                    rhs[j] = v[c] - r * ly[c];
-                }
-                thomas(&lo[..nx], &di[..nx], &up[..nx], &mut rhs[..nx], &mut scratch[..nx]);
-                for j in 0..nx {
-                    let c = self.idx(i, j, k);
-                    v[c] = rhs[j];
+                thomas(&lo[..len], &di[..len], &up[..len], &mut rhs[..len], &mut scratch[..len]);
+                for m in 0..len {
+                    v[cell(m)] = rhs[m];
                 }
             }
         }
-        // z lines (with the faces' conductances to the ambient)
-        for j in 0..nx {
-            for i in 0..nx {
-                for k in 0..nz {
-                    let c = self.idx(i, j, k);
-                    let r = half / capv[c];
-                    let gl = if k > 0 { gz(i, j, k - 1) } else { g_out[j * nx + i] };
-                    let gr = if k + 1 < nz { gz(i, j, k) } else { g_in[j * nx + i] };
-                    lo[k] = if k > 0 { -r * gl } else { 0.0 };
-                    up[k] = if k + 1 < nz { -r * gr } else { 0.0 };
-                    di[k] = 1.0 + r * (gl + gr);
-                    rhs[k] = v[c] - r * lz[c];
-                }
-                thomas(&lo[..nz], &di[..nz], &up[..nz], &mut rhs[..nz], &mut scratch[..nz]);
-                for k in 0..nz {
-                    let c = self.idx(i, j, k);
-                    v[c] = rhs[k];
-                }
-            }
-        }
-        self.t = v;
+        std::mem::swap(&mut self.t, &mut w.v);
+        self.work = w;
         self.time += dt;
     }
 
