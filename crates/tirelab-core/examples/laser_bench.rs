@@ -8,7 +8,7 @@ fn main() {
     let json = r#"{"layers": [{"name": "tread", "thickness": 0.002, "heat_capacity": 2e6, "conductivity": 0.25, "in_plane_conductivity": null, "cells": 8},
                                {"name": "rest", "thickness": 0.008, "heat_capacity": 2e6, "conductivity": 0.25, "in_plane_conductivity": null, "cells": 8}],
                    "half_width": 0.012, "in_plane_cells": 24, "in_plane_growth": 1.095,
-                   "laser": {"power": 2.0, "absorptivity": 0.9, "radius": 0.002, "profile": "gaussian", "on": 0.0, "off": 1e9},
+                   "laser": {"power": 0.2, "absorptivity": 0.9, "radius": 0.002, "profile": "gaussian", "on": 0.0, "off": 1e9},
                    "outer": {"convection": 10.0, "emissivity": 0.9, "ambient": 300.0}, "inner": {"convection": 5.0, "emissivity": 0.9, "ambient": 300.0},
                    "initial_temperature": 300.0, "dt": 0.05, "duration": 60.0,
                    "cameras": [{"face": "outer", "pixels": [{"x": 0.0, "y": 0.0}, {"x": 0.002, "y": 0.0}], "frame_rate": 10.0}]}"#;

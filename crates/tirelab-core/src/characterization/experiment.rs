@@ -270,7 +270,13 @@ fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &mut [f64], scratch: 
     }
 }
 
-/// The experiment's grid, conductances and state.
+/// The experiment's grid, its coefficients and state.
+///
+/// Every coefficient is per unit heat capacity (1/s): with the grid the same
+/// along x and y and each layer uniform, the in-plane ones depend only on
+/// the layer and the cell's position along its line, and the through ones
+/// only on the layer; so the x and y lines share one factorization per
+/// layer, computed once per step size.
 pub struct LaserExperiment {
     cfg: ExperimentConfig,
     /// Cell edges: x and y (the same), z from the tread surface (0) down.
@@ -281,17 +287,16 @@ pub struct LaserExperiment {
     /// Per z cell: heat capacity rho c, through and in-plane conductivity.
     cap: Vec<f64>,
     kz: Vec<f64>,
-    kxy: Vec<f64>,
-    /// Per surface cell (x, y): absorbed laser power, W.
-    laser: Vec<f64>,
-    /// Per cell: rho c V, J/K. Conductances, W/K: between (i, j, k) and
-    /// (i + 1, j, k) at ((k nx + j)(nx - 1) + i) (and, the grid and the
-    /// conductivity being the same along y, between (i, j, k) and (i, j + 1,
-    /// k) at ((k nx + i)(nx - 1) + j)); between (i, j, k) and (i, j, k + 1)
-    /// at ((k nx + j) nx + i).
-    capacity: Vec<f64>,
-    g_plane: Vec<f64>,
-    g_through: Vec<f64>,
+    /// Per surface cell (x, y): the absorbed laser flux, W/m^2, its average over the cell.
+    flux: Vec<f64>,
+    /// In-plane conductance to the next (`right`) and previous (`left`)
+    /// cell over the cell's capacity, at (k nx + i); 0 at the line's ends.
+    right: Vec<f64>,
+    left: Vec<f64>,
+    /// Through conductance to the cell below (`down`) and above (`up`)
+    /// over the capacity, per layer cell k; 0 at the faces.
+    down: Vec<f64>,
+    up: Vec<f64>,
     t: Vec<f64>,
     time: f64,
     work: Work,
@@ -300,18 +305,23 @@ pub struct LaserExperiment {
 /// What a step works in, allocated once.
 #[derive(Default)]
 struct Work {
-    g_out: Vec<f64>,
-    g_in: Vec<f64>,
-    source: Vec<f64>,
+    /// Face exchange per capacity (1/s) and source per capacity (K/s), per (x, y).
+    b_out: Vec<f64>,
+    b_in: Vec<f64>,
+    s_out: Vec<f64>,
+    s_in: Vec<f64>,
+    /// A_d u per direction, K/s.
     lx: Vec<f64>,
     ly: Vec<f64>,
     lz: Vec<f64>,
     v: Vec<f64>,
+    /// The z lines' modified upper diagonal (their ends differ per line).
+    zc: Vec<f64>,
+    /// The in-plane lines' factorization, per (k nx + i), for step `factored`.
+    factored: f64,
     lo: Vec<f64>,
-    di: Vec<f64>,
-    up: Vec<f64>,
-    rhs: Vec<f64>,
-    scratch: Vec<f64>,
+    inv: Vec<f64>,
+    cp: Vec<f64>,
 }
 
 impl LaserExperiment {
@@ -329,41 +339,38 @@ impl LaserExperiment {
             }
         }
         let nz = cap.len();
-        let mut laser = vec![0.0; nx * nx];
-        for j in 0..nx {
-            for i in 0..nx {
-                laser[j * nx + i] = laser_power(&cfg.laser, xe[i], xe[i + 1], xe[j], xe[j + 1]);
-            }
-        }
-        let n = nx * nx * nz;
-        let t = vec![cfg.initial_temperature; n];
         let width = |i: usize| xe[i + 1] - xe[i];
         let depth = |k: usize| ze[k + 1] - ze[k];
-        let mut capacity = vec![0.0; n];
-        let mut g_plane = vec![0.0; (nx - 1) * nx * nz];
-        let mut g_through = vec![0.0; nx * nx * nz.saturating_sub(1)];
-        for k in 0..nz {
-            for j in 0..nx {
-                for i in 0..nx {
-                    capacity[(k * nx + j) * nx + i] = cap[k] * width(i) * width(j) * depth(k);
-                    if i + 1 < nx {
-                        // half cells in series: the same conductivity on both sides
-                        g_plane[(k * nx + j) * (nx - 1) + i] = width(j) * depth(k) * kxy[k] / (0.5 * (width(i) + width(i + 1)));
-                    }
-                    if k + 1 < nz {
-                        g_through[(k * nx + j) * nx + i] =
-                            width(i) * width(j) / (0.5 * depth(k) / kz[k] + 0.5 * depth(k + 1) / kz[k + 1]);
-                    }
-                }
+        let mut flux = vec![0.0; nx * nx];
+        for j in 0..nx {
+            for i in 0..nx {
+                flux[j * nx + i] = laser_power(&cfg.laser, xe[i], xe[i + 1], xe[j], xe[j + 1]) / (width(i) * width(j));
             }
         }
-        let m = nx.max(nz);
+        // in-plane: k A / d over cap V = k / (cap w_i d) (half cells in series, one conductivity)
+        let (mut right, mut left) = (vec![0.0; nz * nx], vec![0.0; nz * nx]);
+        for k in 0..nz {
+            for i in 0..nx - 1 {
+                let d = 0.5 * (width(i) + width(i + 1));
+                right[k * nx + i] = kxy[k] / (cap[k] * width(i) * d);
+                left[k * nx + i + 1] = kxy[k] / (cap[k] * width(i + 1) * d);
+            }
+        }
+        // through: A / R over cap A dz, R the two half cells' resistances in series
+        let (mut down, mut up) = (vec![0.0; nz], vec![0.0; nz]);
+        for k in 0..nz - 1 {
+            let r = 0.5 * depth(k) / kz[k] + 0.5 * depth(k + 1) / kz[k + 1];
+            down[k] = 1.0 / (r * cap[k] * depth(k));
+            up[k + 1] = 1.0 / (r * cap[k + 1] * depth(k + 1));
+        }
+        let (n, s) = (nx * nx * nz, nx * nx);
         let work = Work {
-            g_out: vec![0.0; nx * nx], g_in: vec![0.0; nx * nx], source: vec![0.0; n], lx: vec![0.0; n],
-            ly: vec![0.0; n], lz: vec![0.0; n], v: vec![0.0; n], lo: vec![0.0; m], di: vec![0.0; m],
-            up: vec![0.0; m], rhs: vec![0.0; m], scratch: vec![0.0; m],
+            b_out: vec![0.0; s], b_in: vec![0.0; s], s_out: vec![0.0; s], s_in: vec![0.0; s],
+            lx: vec![0.0; n], ly: vec![0.0; n], lz: vec![0.0; n], v: vec![0.0; n], zc: vec![0.0; n],
+            factored: f64::NAN, lo: vec![0.0; nz * nx], inv: vec![0.0; nz * nx], cp: vec![0.0; nz * nx],
         };
-        Ok(Self { cfg, xe, ze, nx, nz, cap, kz, kxy, laser, capacity, g_plane, g_through, t, time: 0.0, work })
+        let t = vec![cfg.initial_temperature; n];
+        Ok(Self { cfg, xe, ze, nx, nz, cap, kz, flux, right, left, down, up, t, time: 0.0, work })
     }
 
     fn idx(&self, i: usize, j: usize, k: usize) -> usize {
@@ -377,7 +384,8 @@ impl LaserExperiment {
 
     /// The laser's absorbed power over the quarter, W (a quarter of the whole).
     pub fn quarter_power(&self) -> f64 {
-        self.laser.iter().sum()
+        let w = |i: usize| self.xe[i + 1] - self.xe[i];
+        (0..self.nx * self.nx).map(|s| self.flux[s] * w(s % self.nx) * w(s / self.nx)).sum()
     }
 
     /// Temperatures, K: cell (i, j, k), k = 0 at the tread surface.
@@ -395,151 +403,218 @@ impl LaserExperiment {
         ((t1.min(off) - t0.max(on)).max(0.0)) / (t1 - t0)
     }
 
-    /// Per face cell (x, y): the Robin conductance per unit area to the
-    /// ambient (convection and the secant radiation coefficient at the face
-    /// temperature `ts`), W/(m^2 K).
+    /// The Robin conductance per unit area to the ambient: convection and
+    /// the secant radiation coefficient at the face temperature `ts`, W/(m^2 K).
     fn exchange(f: &FaceExchange, ts: f64) -> f64 {
         f.convection + f.emissivity * STEFAN_BOLTZMANN * (ts * ts + f.ambient * f.ambient) * (ts + f.ambient)
     }
 
-    /// Face temperatures of the half-cell Robin condition at the face of
-    /// cell (i, j, k_face): k (T_s - T_c)/(dz/2) balances the exchange and,
-    /// on the outer face, the laser flux q: T_s = (q + H T_amb + g T_c) / (H + g).
-    fn face_temperature(&self, i: usize, j: usize, face: Face, h: f64, share: f64) -> f64 {
-        let (k, f) = match face {
-            Face::Outer => (0, &self.cfg.outer),
-            Face::Inner => (self.nz - 1, &self.cfg.inner),
-        };
-        let dz = self.ze[k + 1] - self.ze[k];
-        let g = 2.0 * self.kz[k] / dz;
-        let area = (self.xe[i + 1] - self.xe[i]) * (self.xe[j + 1] - self.xe[j]);
-        let q = if face == Face::Outer { share * self.laser[j * self.nx + i] / area } else { 0.0 };
-        (q + h * f.ambient + g * self.t[self.idx(i, j, k)]) / (h + g)
+    /// The face, its exchange and its cell layer.
+    fn face(&self, face: Face) -> (&FaceExchange, usize) {
+        match face {
+            Face::Outer => (&self.cfg.outer, 0),
+            Face::Inner => (&self.cfg.inner, self.nz - 1),
+        }
+    }
+
+    /// The conductance per unit area from the face cell's centre to the face, 2 k / dz.
+    fn half_cell(&self, k: usize) -> f64 {
+        2.0 * self.kz[k] / (self.ze[k + 1] - self.ze[k])
+    }
+
+    /// The face temperature of the half-cell Robin condition at surface cell
+    /// s: g (T_s - T_c) balances the exchange H (T_s - T_amb) and, on the
+    /// outer face, the laser flux q: T_s = (q + H T_amb + g T_c) / (H + g).
+    /// H is taken at the face's own temperature (a few fixed-point passes).
+    fn face_temperature(&self, s: usize, face: Face, share: f64) -> (f64, f64) {
+        let (f, k) = self.face(face);
+        let g = self.half_cell(k);
+        let q = if face == Face::Outer { share * self.flux[s] } else { 0.0 };
+        let tc = self.t[k * self.nx * self.nx + s];
+        let (mut ts, mut h) = (tc, 0.0);
+        for _ in 0..3 {
+            h = Self::exchange(f, ts);
+            ts = (q + h * f.ambient + g * tc) / (h + g);
+        }
+        (ts, h)
     }
 
     /// The face temperature field, K, one per (x, y) cell, laser as at `time`.
     pub fn face_field(&self, face: Face) -> Vec<f64> {
         let share = if self.time >= self.cfg.laser.on && self.time < self.cfg.laser.off { 1.0 } else { 0.0 };
-        let f = if face == Face::Outer { &self.cfg.outer } else { &self.cfg.inner };
-        let mut out = Vec::with_capacity(self.nx * self.nx);
-        for j in 0..self.nx {
-            for i in 0..self.nx {
-                // the exchange coefficient at the face's own temperature: two fixed-point passes
-                let mut ts = self.t[self.idx(i, j, if face == Face::Outer { 0 } else { self.nz - 1 })];
-                for _ in 0..3 {
-                    ts = self.face_temperature(i, j, face, Self::exchange(f, ts), share);
-                }
-                out.push(ts);
-            }
-        }
-        out
+        (0..self.nx * self.nx).map(|s| self.face_temperature(s, face, share).0).collect()
     }
 
-    /// One Douglas ADI step of `dt`.
+    /// Factors the in-plane lines' tridiagonal (I - th A) for th = dt / 2, per layer.
+    fn factor_in_plane(&mut self, th: f64) {
+        let nx = self.nx;
+        let w = &mut self.work;
+        for k in 0..self.nz {
+            let row = k * nx..(k + 1) * nx;
+            let (r, l) = (&self.right[row.clone()], &self.left[row.clone()]);
+            let (lo, inv, cp) = (&mut w.lo[row.clone()], &mut w.inv[row.clone()], &mut w.cp[row]);
+            for i in 0..nx {
+                lo[i] = -th * l[i];
+                let m = 1.0 + th * (l[i] + r[i]) - if i > 0 { lo[i] * cp[i - 1] } else { 0.0 };
+                inv[i] = 1.0 / m;
+                cp[i] = -th * r[i] * inv[i];
+            }
+        }
+        w.factored = th;
+    }
+
+    /// One step of `dt`: Douglas' ADI with Crank-Nicolson weighting. The
+    /// predictor v = u + dt (A u + s), then per direction d in turn
+    /// (I - dt/2 A_d) w = v - dt/2 A_d u; A = A_x + A_y + A_z, the faces'
+    /// exchange in A_z, the ambient and the laser in s.
     pub fn step(&mut self, dt: f64) {
         let (nx, nz) = (self.nx, self.nz);
+        let plane = nx * nx;
+        let th = 0.5 * dt;
+        if self.work.factored != th {
+            self.factor_in_plane(th);
+        }
         let share = self.on_share(self.time, self.time + dt);
         let mut w = std::mem::take(&mut self.work);
-        // Face conductances cell centre -> ambient (the half cell and the film), W/K, and the
-        // affine parts: the ambient, and the laser's share g/(h + g) that reaches the cell.
-        w.source.fill(0.0);
-        for j in 0..nx {
-            for i in 0..nx {
-                let area = (self.xe[i + 1] - self.xe[i]) * (self.xe[j + 1] - self.xe[j]);
-                for (face, k) in [(Face::Outer, 0), (Face::Inner, nz - 1)] {
-                    let f = if face == Face::Outer { &self.cfg.outer } else { &self.cfg.inner };
-                    let c = self.idx(i, j, k);
-                    let h = Self::exchange(f, self.face_temperature(i, j, face, Self::exchange(f, self.t[c]), share));
-                    let g = 2.0 * self.kz[k] / (self.ze[k + 1] - self.ze[k]);
-                    let gc = area * h * g / (h + g);
-                    w.source[c] += gc * f.ambient;
-                    if face == Face::Outer {
-                        w.g_out[j * nx + i] = gc;
-                        w.source[c] += share * self.laser[j * nx + i] * g / (h + g);
-                    } else {
-                        w.g_in[j * nx + i] = gc;
-                    }
-                }
+        // the faces: cell centre to ambient through the half cell and the film, per capacity;
+        // the share g / (H + g) of the laser flux reaches the cell
+        for (face, b, src) in [(Face::Outer, &mut w.b_out, &mut w.s_out), (Face::Inner, &mut w.b_in, &mut w.s_in)] {
+            let (f, k) = self.face(face);
+            let g = self.half_cell(k);
+            let per_cap = 1.0 / (self.cap[k] * (self.ze[k + 1] - self.ze[k]));
+            for s in 0..plane {
+                let h = self.face_temperature(s, face, share).1;
+                let q = if face == Face::Outer { share * self.flux[s] } else { 0.0 };
+                b[s] = h * g / (h + g) * per_cap;
+                src[s] = (b[s] * f.ambient) + q * g / (h + g) * per_cap;
             }
         }
-        let gx = |i: usize, j: usize, k: usize| self.g_plane[(k * nx + j) * (nx - 1) + i];
-        let gz = |i: usize, j: usize, k: usize| self.g_through[(k * nx + j) * nx + i];
-        // A_d u for each direction, W (the faces' exchange in z).
         let u = &self.t;
-        w.lx.fill(0.0);
-        w.ly.fill(0.0);
-        w.lz.fill(0.0);
+        let (lx, ly, lz, v) = (&mut w.lx, &mut w.ly, &mut w.lz, &mut w.v);
+        lx.fill(0.0);
+        ly.fill(0.0);
+        lz.fill(0.0);
         for k in 0..nz {
+            let (r, l) = (&self.right[k * nx..(k + 1) * nx], &self.left[k * nx..(k + 1) * nx]);
             for j in 0..nx {
-                for i in 0..nx {
-                    let c = self.idx(i, j, k);
-                    if i + 1 < nx {
-                        let d = gx(i, j, k) * (u[c + 1] - u[c]);
-                        w.lx[c] += d;
-                        w.lx[c + 1] -= d;
-                    }
-                    if j + 1 < nx {
-                        let d = gx(j, i, k) * (u[c + nx] - u[c]);
-                        w.ly[c] += d;
-                        w.ly[c + nx] -= d;
-                    }
-                    if k + 1 < nz {
-                        let d = gz(i, j, k) * (u[c + nx * nx] - u[c]);
-                        w.lz[c] += d;
-                        w.lz[c + nx * nx] -= d;
+                let c0 = (k * nx + j) * nx;
+                let (row, out) = (&u[c0..c0 + nx], &mut lx[c0..c0 + nx]);
+                for i in 0..nx - 1 {
+                    let d = row[i + 1] - row[i];
+                    out[i] += r[i] * d;
+                    out[i + 1] -= l[i + 1] * d;
+                }
+                if j + 1 < nx {
+                    let (a, b) = (&u[c0..c0 + nx], &u[c0 + nx..c0 + 2 * nx]);
+                    let (lya, lyb) = ly[c0..c0 + 2 * nx].split_at_mut(nx);
+                    let (rj, lj) = (r[j], l[j + 1]);
+                    for i in 0..nx {
+                        let d = b[i] - a[i];
+                        lya[i] += rj * d;
+                        lyb[i] -= lj * d;
                     }
                 }
             }
+            if k + 1 < nz {
+                let c0 = k * plane;
+                let (a, b) = (&u[c0..c0 + plane], &u[c0 + plane..c0 + 2 * plane]);
+                let (lza, lzb) = lz[c0..c0 + 2 * plane].split_at_mut(plane);
+                let (dk, uk) = (self.down[k], self.up[k + 1]);
+                for s in 0..plane {
+                    let d = b[s] - a[s];
+                    lza[s] += dk * d;
+                    lzb[s] -= uk * d;
+                }
+            }
         }
-        for s in 0..nx * nx {
-            let bottom = (nz - 1) * nx * nx + s;
-            w.lz[s] -= w.g_out[s] * u[s];
-            w.lz[bottom] -= w.g_in[s] * u[bottom];
+        let bottom = (nz - 1) * plane;
+        for s in 0..plane {
+            lz[s] -= w.b_out[s] * u[s];
+            lz[bottom + s] -= w.b_in[s] * u[bottom + s];
         }
-        // Predictor: v = u + dt/C (A u + s); then per direction d, in turn,
-        // (I - dt/2 C^-1 A_d) w = v - dt/2 C^-1 A_d u.
         for c in 0..u.len() {
-            w.v[c] = u[c] + dt / self.capacity[c] * (w.lx[c] + w.ly[c] + w.lz[c] + w.source[c]);
+            v[c] = u[c] + dt * (lx[c] + ly[c] + lz[c]);
         }
-        let half = 0.5 * dt;
-        let Work { lo, di, up, rhs, scratch, v, lx, ly, lz, g_out, g_in, .. } = &mut w;
-        // x lines, then y lines, then z lines
-        for pass in 0..3 {
-            let (len, lines) = if pass < 2 { (nx, nx * nz) } else { (nz, nx * nx) };
-            for line in 0..lines {
-                let cell = |m: usize| match pass {
-                    0 => line * nx + m,                                      // line = k nx + j
-                    1 => (line / nx * nx + m) * nx + line % nx,              // line = k nx + i
-                    _ => m * nx * nx + line,                                 // line = j nx + i
-                };
-                for m in 0..len {
-                    let c = cell(m);
-                    let r = half / self.capacity[c];
-                    let (gl, gr, a) = match pass {
-                        0 => {
-                            let (j, k) = (line % nx, line / nx);
-                            ((if m > 0 { gx(m - 1, j, k) } else { 0.0 }), (if m + 1 < nx { gx(m, j, k) } else { 0.0 }), lx[c])
-                        }
-                        1 => {
-                            let (i, k) = (line % nx, line / nx);
-                            ((if m > 0 { gx(m - 1, i, k) } else { 0.0 }), (if m + 1 < nx { gx(m, i, k) } else { 0.0 }), ly[c])
-                        }
-                        _ => {
-                            let (i, j) = (line % nx, line / nx);
-                            ((if m > 0 { gz(i, j, m - 1) } else { g_out[line] }),
-                             (if m + 1 < nz { gz(i, j, m) } else { g_in[line] }), lz[c])
-                        }
-                    };
-                    // the face exchange is on the diagonal only (its ambient is in the source)
-                    lo[m] = if m > 0 { -r * gl } else { 0.0 };
-                    up[m] = if m + 1 < len { -r * gr } else { 0.0 };
-                    di[m] = 1.0 + r * (gl + gr);
-                    rhs[m] = v[c] - r * a;
+        for s in 0..plane {
+            v[s] += dt * w.s_out[s];
+            v[bottom + s] += dt * w.s_in[s];
+        }
+        // x lines
+        for k in 0..nz {
+            let row = k * nx..(k + 1) * nx;
+            let (lo, inv, cp) = (&w.lo[row.clone()], &w.inv[row.clone()], &w.cp[row]);
+            for j in 0..nx {
+                let c0 = (k * nx + j) * nx;
+                let (x, a) = (&mut v[c0..c0 + nx], &lx[c0..c0 + nx]);
+                x[0] = (x[0] - th * a[0]) * inv[0];
+                for i in 1..nx {
+                    x[i] = (x[i] - th * a[i] - lo[i] * x[i - 1]) * inv[i];
                 }
-                thomas(&lo[..len], &di[..len], &up[..len], &mut rhs[..len], &mut scratch[..len]);
-                for m in 0..len {
-                    v[cell(m)] = rhs[m];
+                for i in (0..nx - 1).rev() {
+                    x[i] -= cp[i] * x[i + 1];
                 }
+            }
+        }
+        // y lines: the rows of a layer together (a row is contiguous)
+        for k in 0..nz {
+            let (lo, inv, cp) = (&w.lo[k * nx..], &w.inv[k * nx..], &w.cp[k * nx..]);
+            let layer = &mut v[k * plane..(k + 1) * plane];
+            let a = &ly[k * plane..(k + 1) * plane];
+            for j in 0..nx {
+                let (done, rest) = layer.split_at_mut(j * nx);
+                let x = &mut rest[..nx];
+                let aj = &a[j * nx..(j + 1) * nx];
+                if j == 0 {
+                    for i in 0..nx {
+                        x[i] = (x[i] - th * aj[i]) * inv[0];
+                    }
+                } else {
+                    let prev = &done[(j - 1) * nx..];
+                    for i in 0..nx {
+                        x[i] = (x[i] - th * aj[i] - lo[j] * prev[i]) * inv[j];
+                    }
+                }
+            }
+            for j in (0..nx - 1).rev() {
+                let (x, next) = layer[j * nx..(j + 2) * nx].split_at_mut(nx);
+                for i in 0..nx {
+                    x[i] -= cp[j] * next[i];
+                }
+            }
+        }
+        // z lines: the planes together; the ends' diagonals differ per line (the faces)
+        let zc = &mut w.zc;
+        for k in 0..nz {
+            let (lo, up) = (-th * self.up[k], -th * self.down[k]);
+            let diag = 1.0 + th * (self.up[k] + self.down[k]);
+            let (done, rest) = v.split_at_mut(k * plane);
+            let x = &mut rest[..plane];
+            let a = &lz[k * plane..(k + 1) * plane];
+            let (zdone, zrest) = zc.split_at_mut(k * plane);
+            let z = &mut zrest[..plane];
+            for s in 0..plane {
+                let mut m = diag;
+                if k == 0 {
+                    m += th * w.b_out[s];
+                }
+                if k == nz - 1 {
+                    m += th * w.b_in[s];
+                }
+                let mut r = x[s] - th * a[s];
+                if k > 0 {
+                    m -= lo * zdone[(k - 1) * plane + s];
+                    r -= lo * done[(k - 1) * plane + s];
+                }
+                let inv = 1.0 / m;
+                z[s] = up * inv;
+                x[s] = r * inv;
+            }
+        }
+        for k in (0..nz - 1).rev() {
+            let (x, next) = v[k * plane..(k + 2) * plane].split_at_mut(plane);
+            let z = &zc[k * plane..(k + 1) * plane];
+            for s in 0..plane {
+                x[s] -= z[s] * next[s];
             }
         }
         std::mem::swap(&mut self.t, &mut w.v);
