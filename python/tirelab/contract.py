@@ -496,7 +496,7 @@ class ExperimentLayer(CoreModel):
     thickness: float
     heat_capacity: float
     conductivity: float
-    in_plane_conductivity: float | None
+    conductivity_ratio: Annotated[list[float], Field(min_length=2, max_length=2)]
     cells: int
 
 
@@ -523,7 +523,7 @@ class Pixel(CoreModel):
 class Camera(CoreModel):
     face: Literal["outer", "inner"]
     pixels: list[Pixel]
-    frame_rate: float
+    times: list[float]
 
 
 class ExperimentConfig(CoreModel):

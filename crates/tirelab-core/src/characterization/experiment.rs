@@ -6,8 +6,9 @@
 //! - Conduction: rho c dT/dt = div(k grad T), each layer of constant rho c
 //!   and conductivity, through the thickness (z) and in the plane (x, y; a
 //!   layer with cords conducts differently along them), harmonic-mean face
-//!   conductances. The far edges are adiabatic (the domain is chosen large
-//!   against the heated region).
+//!   conductances. x runs along the circumference, y across the tread. The
+//!   far edges are adiabatic (the domain is chosen large against the heated
+//!   region).
 //! - The laser: a flux on the outer face, absorptivity x power, Gaussian
 //!   (q = 2 P / (pi w^2) exp(-2 r^2 / w^2), w the 1/e^2 radius) or top-hat
 //!   (P / (pi a^2) within r < a), on from `on` to `off`; each surface cell
@@ -41,9 +42,10 @@ pub struct ExperimentLayer {
     pub heat_capacity: f64,
     /// Through the thickness, W/(m K).
     pub conductivity: f64,
-    /// In the plane, W/(m K) (default: `conductivity`).
-    #[serde(default)]
-    pub in_plane_conductivity: Option<f64>,
+    /// The in-plane conductivities over the through one: across the tread
+    /// (y) and along the circumference (x), as the tire's layers give them
+    /// (a cord layer conducts along its cords).
+    pub conductivity_ratio: [f64; 2],
     /// Cells through the layer.
     pub cells: usize,
 }
@@ -102,8 +104,8 @@ pub struct Pixel {
 pub struct Camera {
     pub face: Face,
     pub pixels: Vec<Pixel>,
-    /// Hz
-    pub frame_rate: f64,
+    /// The frame times, s, increasing, within the run.
+    pub times: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -133,6 +135,7 @@ fn one() -> f64 {
     1.0
 }
 
+
 fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -155,9 +158,8 @@ impl ExperimentConfig {
             positive(&key("thickness"), l.thickness)?;
             positive(&key("heat_capacity"), l.heat_capacity)?;
             positive(&key("conductivity"), l.conductivity)?;
-            if let Some(k) = l.in_plane_conductivity {
-                positive(&key("in_plane_conductivity"), k)?;
-            }
+            positive(&key("conductivity_ratio.0"), l.conductivity_ratio[0])?;
+            positive(&key("conductivity_ratio.1"), l.conductivity_ratio[1])?;
             if l.cells == 0 || l.cells > 200 {
                 return Err(ConfigError::new(&key("cells"), "1 to 200"));
             }
@@ -198,7 +200,14 @@ impl ExperimentConfig {
             return Err(ConfigError::new("dt", "more than 1e7 steps"));
         }
         for (i, c) in self.cameras.iter().enumerate() {
-            positive(&format!("cameras.{i}.frame_rate"), c.frame_rate)?;
+            if let Some(w) = c.times.windows(2).position(|w| !(w[1] > w[0])) {
+                return Err(ConfigError::new(&format!("cameras.{i}.times"), &format!(
+                    "frame {} at {} s does not follow {} s: times must increase", w + 1, c.times[w + 1], c.times[w])));
+            }
+            if let Some(t) = c.times.iter().find(|t| !(**t >= 0.0 && **t <= self.duration)) {
+                return Err(ConfigError::new(&format!("cameras.{i}.times"), &format!(
+                    "{t} s is outside the run (0 to {} s)", self.duration)));
+            }
             if let Some(p) = c.pixels.iter().find(|p| !(p.x.abs() <= self.half_width && p.y.abs() <= self.half_width)) {
                 return Err(ConfigError::new(&format!("cameras.{i}.pixels"), &format!(
                     "({}, {}) m is off the sample (half width {} m)", p.x, p.y, self.half_width)));
@@ -255,21 +264,6 @@ fn disc_area(a: f64, x0: f64, x1: f64, y0: f64, y1: f64) -> f64 {
     area.max(0.0)
 }
 
-/// Solves a tridiagonal system in place (Thomas; diagonally dominant here).
-fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &mut [f64], scratch: &mut [f64]) {
-    let n = diag.len();
-    scratch[0] = upper[0] / diag[0];
-    rhs[0] /= diag[0];
-    for i in 1..n {
-        let m = diag[i] - lower[i] * scratch[i - 1];
-        scratch[i] = upper[i] / m;
-        rhs[i] = (rhs[i] - lower[i] * rhs[i - 1]) / m;
-    }
-    for i in (0..n - 1).rev() {
-        rhs[i] -= scratch[i] * rhs[i + 1];
-    }
-}
-
 /// The experiment's grid, its coefficients and state.
 ///
 /// Every coefficient is per unit heat capacity (1/s): with the grid the same
@@ -289,10 +283,10 @@ pub struct LaserExperiment {
     kz: Vec<f64>,
     /// Per surface cell (x, y): the absorbed laser flux, W/m^2, its average over the cell.
     flux: Vec<f64>,
-    /// In-plane conductance to the next (`right`) and previous (`left`)
-    /// cell over the cell's capacity, at (k nx + i); 0 at the line's ends.
-    right: Vec<f64>,
-    left: Vec<f64>,
+    /// In-plane conductance to the next and previous cell over the cell's
+    /// capacity, along x and along y, at (k nx + i); 0 at the line's ends.
+    next: [Vec<f64>; 2],
+    prev: [Vec<f64>; 2],
     /// Through conductance to the cell below (`down`) and above (`up`)
     /// over the capacity, per layer cell k; 0 at the faces.
     down: Vec<f64>,
@@ -317,11 +311,11 @@ struct Work {
     v: Vec<f64>,
     /// The z lines' modified upper diagonal (their ends differ per line).
     zc: Vec<f64>,
-    /// The in-plane lines' factorization, per (k nx + i), for step `factored`.
+    /// The in-plane lines' factorization (x, then y), per (k nx + i), for step `factored`.
     factored: f64,
-    lo: Vec<f64>,
-    inv: Vec<f64>,
-    cp: Vec<f64>,
+    lo: [Vec<f64>; 2],
+    inv: [Vec<f64>; 2],
+    cp: [Vec<f64>; 2],
 }
 
 impl LaserExperiment {
@@ -335,7 +329,8 @@ impl LaserExperiment {
                 ze.push(ze.last().unwrap() + l.thickness / l.cells as f64);
                 cap.push(l.heat_capacity);
                 kz.push(l.conductivity);
-                kxy.push(l.in_plane_conductivity.unwrap_or(l.conductivity));
+                // x along the circumference, y across the tread
+                kxy.push([l.conductivity * l.conductivity_ratio[1], l.conductivity * l.conductivity_ratio[0]]);
             }
         }
         let nz = cap.len();
@@ -348,12 +343,15 @@ impl LaserExperiment {
             }
         }
         // in-plane: k A / d over cap V = k / (cap w_i d) (half cells in series, one conductivity)
-        let (mut right, mut left) = (vec![0.0; nz * nx], vec![0.0; nz * nx]);
-        for k in 0..nz {
-            for i in 0..nx - 1 {
-                let d = 0.5 * (width(i) + width(i + 1));
-                right[k * nx + i] = kxy[k] / (cap[k] * width(i) * d);
-                left[k * nx + i + 1] = kxy[k] / (cap[k] * width(i + 1) * d);
+        let mut next = [vec![0.0; nz * nx], vec![0.0; nz * nx]];
+        let mut prev = next.clone();
+        for a in 0..2 {
+            for k in 0..nz {
+                for i in 0..nx - 1 {
+                    let d = 0.5 * (width(i) + width(i + 1));
+                    next[a][k * nx + i] = kxy[k][a] / (cap[k] * width(i) * d);
+                    prev[a][k * nx + i + 1] = kxy[k][a] / (cap[k] * width(i + 1) * d);
+                }
             }
         }
         // through: A / R over cap A dz, R the two half cells' resistances in series
@@ -367,12 +365,13 @@ impl LaserExperiment {
         let work = Work {
             b_out: vec![0.0; s], b_in: vec![0.0; s], s_out: vec![0.0; s], s_in: vec![0.0; s],
             lx: vec![0.0; n], ly: vec![0.0; n], lz: vec![0.0; n], v: vec![0.0; n], zc: vec![0.0; n],
-            factored: f64::NAN, lo: vec![0.0; nz * nx], inv: vec![0.0; nz * nx], cp: vec![0.0; nz * nx],
+            factored: f64::NAN, lo: next.clone(), inv: next.clone(), cp: next.clone(),
         };
         let t = vec![cfg.initial_temperature; n];
-        Ok(Self { cfg, xe, ze, nx, nz, cap, kz, flux, right, left, down, up, t, time: 0.0, work })
+        Ok(Self { cfg, xe, ze, nx, nz, cap, kz, flux, next, prev, down, up, t, time: 0.0, work })
     }
 
+    #[cfg(test)]
     fn idx(&self, i: usize, j: usize, k: usize) -> usize {
         (k * self.nx + j) * self.nx + i
     }
@@ -445,19 +444,22 @@ impl LaserExperiment {
         (0..self.nx * self.nx).map(|s| self.face_temperature(s, face, share).0).collect()
     }
 
-    /// Factors the in-plane lines' tridiagonal (I - th A) for th = dt / 2, per layer.
+    /// Factors the in-plane lines' tridiagonal (I - th A) for th = dt / 2,
+    /// per direction and layer.
     fn factor_in_plane(&mut self, th: f64) {
         let nx = self.nx;
         let w = &mut self.work;
-        for k in 0..self.nz {
-            let row = k * nx..(k + 1) * nx;
-            let (r, l) = (&self.right[row.clone()], &self.left[row.clone()]);
-            let (lo, inv, cp) = (&mut w.lo[row.clone()], &mut w.inv[row.clone()], &mut w.cp[row]);
-            for i in 0..nx {
-                lo[i] = -th * l[i];
-                let m = 1.0 + th * (l[i] + r[i]) - if i > 0 { lo[i] * cp[i - 1] } else { 0.0 };
-                inv[i] = 1.0 / m;
-                cp[i] = -th * r[i] * inv[i];
+        for a in 0..2 {
+            for k in 0..self.nz {
+                let row = k * nx..(k + 1) * nx;
+                let (r, l) = (&self.next[a][row.clone()], &self.prev[a][row.clone()]);
+                let (lo, inv, cp) = (&mut w.lo[a][row.clone()], &mut w.inv[a][row.clone()], &mut w.cp[a][row]);
+                for i in 0..nx {
+                    lo[i] = -th * l[i];
+                    let m = 1.0 + th * (l[i] + r[i]) - if i > 0 { lo[i] * cp[i - 1] } else { 0.0 };
+                    inv[i] = 1.0 / m;
+                    cp[i] = -th * r[i] * inv[i];
+                }
             }
         }
         w.factored = th;
@@ -495,7 +497,8 @@ impl LaserExperiment {
         ly.fill(0.0);
         lz.fill(0.0);
         for k in 0..nz {
-            let (r, l) = (&self.right[k * nx..(k + 1) * nx], &self.left[k * nx..(k + 1) * nx]);
+            let (r, l) = (&self.next[0][k * nx..(k + 1) * nx], &self.prev[0][k * nx..(k + 1) * nx]);
+            let (ry, ly_) = (&self.next[1][k * nx..(k + 1) * nx], &self.prev[1][k * nx..(k + 1) * nx]);
             for j in 0..nx {
                 let c0 = (k * nx + j) * nx;
                 let (row, out) = (&u[c0..c0 + nx], &mut lx[c0..c0 + nx]);
@@ -507,7 +510,7 @@ impl LaserExperiment {
                 if j + 1 < nx {
                     let (a, b) = (&u[c0..c0 + nx], &u[c0 + nx..c0 + 2 * nx]);
                     let (lya, lyb) = ly[c0..c0 + 2 * nx].split_at_mut(nx);
-                    let (rj, lj) = (r[j], l[j + 1]);
+                    let (rj, lj) = (ry[j], ly_[j + 1]);
                     for i in 0..nx {
                         let d = b[i] - a[i];
                         lya[i] += rj * d;
@@ -542,7 +545,7 @@ impl LaserExperiment {
         // x lines
         for k in 0..nz {
             let row = k * nx..(k + 1) * nx;
-            let (lo, inv, cp) = (&w.lo[row.clone()], &w.inv[row.clone()], &w.cp[row]);
+            let (lo, inv, cp) = (&w.lo[0][row.clone()], &w.inv[0][row.clone()], &w.cp[0][row]);
             for j in 0..nx {
                 let c0 = (k * nx + j) * nx;
                 let (x, a) = (&mut v[c0..c0 + nx], &lx[c0..c0 + nx]);
@@ -557,7 +560,7 @@ impl LaserExperiment {
         }
         // y lines: the rows of a layer together (a row is contiguous)
         for k in 0..nz {
-            let (lo, inv, cp) = (&w.lo[k * nx..], &w.inv[k * nx..], &w.cp[k * nx..]);
+            let (lo, inv, cp) = (&w.lo[1][k * nx..], &w.inv[1][k * nx..], &w.cp[1][k * nx..]);
             let layer = &mut v[k * plane..(k + 1) * plane];
             let a = &ly[k * plane..(k + 1) * plane];
             for j in 0..nx {
@@ -648,25 +651,22 @@ impl LaserExperiment {
             .collect()
     }
 
-    /// Runs the experiment: each camera's frames (frame k at k / rate, from
-    /// 0 to the duration), frame-major, pixels in order; the steps are cut so
-    /// that every frame time and the laser's on and off times are step ends.
+    /// Runs the experiment: each camera's frames at its frame times,
+    /// frame-major, pixels in order. The steps are cut so that every frame
+    /// time and the laser's on and off times are step ends; a frame at a
+    /// switching time sees the laser as it is after the switch.
     pub fn run(&mut self) -> Vec<Vec<f64>> {
         let cfg = self.cfg.clone();
         let mut marks: Vec<f64> = vec![cfg.laser.on, cfg.laser.off, cfg.duration];
-        for c in &cfg.cameras {
-            let frames = (cfg.duration * c.frame_rate + 1e-9).floor() as usize;
-            marks.extend((0..=frames).map(|f| f as f64 / c.frame_rate));
-        }
-        marks.retain(|&m| m >= 0.0 && m <= cfg.duration + 1e-12);
-        marks.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        marks.extend(cfg.cameras.iter().flat_map(|c| c.times.iter().copied()));
+        marks.retain(|&m| m > 0.0 && m <= cfg.duration);
+        marks.sort_by(f64::total_cmp);
         marks.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-        let mut frames: Vec<Vec<f64>> = vec![vec![]; cfg.cameras.len()];
+        let mut frames: Vec<Vec<f64>> = cfg.cameras.iter().map(|c| Vec::with_capacity(c.times.len() * c.pixels.len())).collect();
         let mut next: Vec<usize> = vec![0; cfg.cameras.len()];
         let record = |me: &Self, frames: &mut Vec<Vec<f64>>, next: &mut Vec<usize>| {
             for (c, cam) in cfg.cameras.iter().enumerate() {
-                let due = next[c] as f64 / cam.frame_rate;
-                if (due - me.time).abs() < 1e-9 && due <= cfg.duration + 1e-9 {
+                while next[c] < cam.times.len() && (cam.times[next[c]] - me.time).abs() < 1e-9 {
                     frames[c].extend(me.sample(&me.face_field(cam.face), &cam.pixels));
                     next[c] += 1;
                 }
@@ -676,6 +676,8 @@ impl LaserExperiment {
         for &mark in &marks {
             while mark - self.time > 1e-9 {
                 let h = cfg.dt.min(mark - self.time);
+                // a sliver left before the mark goes into this step
+                let h = if mark - self.time - h < 1e-6 * cfg.dt { mark - self.time } else { h };
                 self.step(h);
             }
             self.time = mark; // no drift between marks

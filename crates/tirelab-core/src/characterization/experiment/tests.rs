@@ -16,13 +16,14 @@ fn config(layers: Vec<ExperimentLayer>, n: usize, dt: f64, duration: f64) -> Exp
         initial_temperature: 300.0,
         dt,
         duration,
-        cameras: vec![Camera { face: Face::Outer, pixels: vec![Pixel { x: 0.0, y: 0.0 }], frame_rate: 1.0 }],
+        cameras: vec![Camera { face: Face::Outer, pixels: vec![Pixel { x: 0.0, y: 0.0 }],
+                                times: (0..=duration as usize).map(|s| s as f64).collect() }],
     }
 }
 
 fn rubber(thickness: f64, cells: usize) -> ExperimentLayer {
-    ExperimentLayer { name: "tread".into(), thickness, heat_capacity: 2.0e6, conductivity: 0.25,
-                      in_plane_conductivity: None, cells }
+    ExperimentLayer { name: "tread".into(), thickness, heat_capacity: 2.0e6, conductivity: 0.25, conductivity_ratio: [1.0, 1.0],
+                      cells }
 }
 
 #[test]
@@ -48,7 +49,7 @@ fn the_cells_get_the_whole_laser_and_the_disc_its_area() {
 fn an_insulated_laminate_stores_what_the_laser_gave() {
     let layers = vec![rubber(0.003, 4),
                       ExperimentLayer { name: "belt".into(), thickness: 0.001, heat_capacity: 3.0e6, conductivity: 2.0,
-                                        in_plane_conductivity: Some(8.0), cells: 2 },
+                                        conductivity_ratio: [4.0, 8.0], cells: 2 },
                       rubber(0.004, 3)];
     let mut cfg = config(layers, 16, 0.05, 3.0);
     cfg.laser.off = 2.0;
@@ -91,6 +92,36 @@ fn a_gaussian_spot_on_a_thick_slab_heats_its_centre_as_on_a_half_space() {
     }
     // halving every step: the error falls by 2^p, p near 2 (the Python
     // verification measures the order on finer grids)
+    eprintln!("Gaussian centre, max error over the rise: {errors:?}");
     assert!(errors[0] < 0.2 && errors[1] < 0.06, "{errors:?}");
     assert!(errors[1] < errors[0] / 3.0, "second order: {errors:?}");
+}
+
+/// The centre of a uniform disc of flux q = P/(pi a^2) on a semi-infinite
+/// solid rises by (2 q sqrt(kappa t) / k) (1/sqrt(pi) - ierfc(a / (2
+/// sqrt(kappa t)))), ierfc(x) = exp(-x^2)/sqrt(pi) - x erfc(x) (Carslaw and
+/// Jaeger, 10.5). The disc's edge crosses cells: their exact area share
+/// keeps the absorbed power exact, the edge is smeared by a cell.
+#[test]
+fn a_uniform_disc_on_a_thick_slab_heats_its_centre_as_on_a_half_space() {
+    let (p, k, kappa, a) = (1.8, 0.25, 0.25 / 2.0e6, 0.002);
+    let pi = std::f64::consts::PI;
+    let ierfc = |x: f64| (-x * x).exp() / pi.sqrt() - x * libm::erfc(x);
+    let exact = |t: f64| 2.0 * p / (pi * a * a) * (kappa * t).sqrt() / k * (1.0 / pi.sqrt() - ierfc(a / (2.0 * (kappa * t).sqrt())));
+    let mut errors = vec![];
+    for (n, growth, cells, dt) in [(12, 1.2f64, 4, 0.1), (24, 1.2f64.sqrt(), 8, 0.05), (48, 1.2f64.powf(0.25), 16, 0.025)] {
+        let mut cfg = config(vec![rubber(0.002, cells), rubber(0.008, cells)], n, dt, 5.0);
+        cfg.half_width = 0.012;
+        cfg.in_plane_growth = growth;
+        cfg.laser = Laser { profile: LaserProfile::TopHat, radius: a, ..cfg.laser };
+        let frames = LaserExperiment::new(cfg).unwrap().run();
+        let err = (1..=5).map(|s| (frames[0][s] - 300.0 - exact(s as f64)).abs()).fold(0.0, f64::max);
+        errors.push(err / exact(5.0));
+    }
+    // measured: 6.3, 1.5 and 0.36 % of the rise, falling by 4.3 and 4.1:
+    // second order (the edge's smearing, first order where it is, reaches
+    // the centre smoothed by the conduction)
+    eprintln!("top-hat centre, max error over the rise: {errors:?}");
+    assert!(errors[2] < 0.005, "{errors:?}");
+    assert!(errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0, "second order: {errors:?}");
 }
