@@ -1,0 +1,381 @@
+"""Identification of the layers' properties from the cameras' records:
+bounded nonlinear least squares on the logs of the properties, the
+covariance and confidence intervals from the Jacobian, an identifiability
+report (what this experiment cannot separate, and which change of the
+experiment would), and a multi-start option against local minima.
+
+The residuals are (model - measured) / sigma per camera, sigma the camera's
+noise (given, or estimated from its records: white, independent noise is
+assumed). Each parameter is fitted as z = ln(value / base value),
+so its standard deviation in z is its relative one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..tire import Tire
+from .experiment import PROPERTIES, UNITS, Experiment, Layer, scaled
+
+#: Relative step of the forward-difference Jacobian (in z): the model is
+#: smooth and deterministic (the step sizes do not depend on the
+#: parameters), so round-off, about 1e-13 of the rise, is far below it.
+JACOBIAN_STEP = 1e-6
+
+
+@dataclass(frozen=True)
+class Parameter:
+    material: str
+    property: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.material}.{self.property}"
+
+    @property
+    def unit(self) -> str:
+        return UNITS[self.property]
+
+
+def parameters_of(layers: list[Layer], names: list[str] | None, where: str) -> list[Parameter]:
+    """The parameters `names` (`material.property`), or both properties of every material of the laminate."""
+    materials = list(dict.fromkeys(l.material for l in layers))
+    if names is None:
+        return [Parameter(m, p) for m in materials for p in PROPERTIES]
+    out = []
+    for i, name in enumerate(names):
+        material, _, prop = name.partition(".")
+        if material not in materials or prop not in PROPERTIES:
+            raise ParameterError(f"{where}: fit.parameters.{i} '{name}': expected material.property with a material "
+                                 f"of the laminate ({', '.join(materials)}) and a property ({', '.join(PROPERTIES)})")
+        if Parameter(material, prop) in out:
+            raise ParameterError(f"{where}: fit.parameters.{i} '{name}' is listed twice")
+        out.append(Parameter(material, prop))
+    return out
+
+
+class Problem:
+    """The residuals of an experiment's laminate against its measurements,
+    as a function of z (the logs of the parameters over their base values)."""
+
+    def __init__(self, experiment: Experiment, base: list[Layer], parameters: list[Parameter],
+                 noise: dict[str, float], fixed: dict[Parameter, float] | None = None):
+        self.experiment = experiment
+        self.base = base
+        self.parameters = parameters
+        self.noise = noise
+        #: Held parameters, by their z.
+        self.fixed = fixed or {}
+        self.measured = {n: m.values for n, m in experiment.measurements.items()}
+        self.runs = 0
+
+    def layers(self, z: np.ndarray) -> list[Layer]:
+        factors = {(p.material, p.property): math.exp(v) for p, v in zip(self.parameters, z)}
+        factors.update({(p.material, p.property): math.exp(v) for p, v in self.fixed.items()})
+        return scaled(self.base, factors)
+
+    def predict(self, z: np.ndarray) -> dict[str, np.ndarray]:
+        self.runs += 1
+        return self.experiment.run(self.layers(z))
+
+    def residuals(self, z: np.ndarray, predicted: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        p = self.predict(z) if predicted is None else predicted
+        return np.concatenate([((p[n] - self.measured[n]) / self.noise[n]).ravel() for n in self.measured])
+
+    def jacobian(self, z: np.ndarray) -> np.ndarray:
+        r0 = self.residuals(z)
+        cols = []
+        for i in range(len(z)):
+            dz = np.array(z, float)
+            dz[i] += JACOBIAN_STEP
+            cols.append((self.residuals(dz) - r0) / JACOBIAN_STEP)
+        return np.column_stack(cols) if cols else np.zeros((r0.size, 0))
+
+
+@dataclass
+class Fit:
+    """A fit's result. `values` in SI by parameter name; `covariance` of the
+    z (natural logs) of the identified parameters; `held` the parameters the
+    experiment did not identify, kept at their base values."""
+
+    experiment: Experiment
+    tire: Tire
+    parameters: list[Parameter]
+    base: dict[str, float]
+    values: dict[str, float]
+    covariance: np.ndarray
+    noise: dict[str, float]
+    level: float
+    held: list[Parameter]
+    #: Of the first fit of every listed parameter: its covariance (z) and parameters, for the combinations.
+    full_parameters: list[Parameter]
+    full_covariance: np.ndarray
+    fitted: dict[str, np.ndarray]
+    rms: dict[str, float]
+    runs: int
+    starts: list[dict] = field(default_factory=list)
+    suggestions: list[dict] = field(default_factory=list)
+    max_relative_uncertainty: float = 0.1
+
+    @property
+    def z_quantile(self) -> float:
+        from scipy.stats import norm
+
+        return float(norm.ppf(0.5 + 0.5 * self.level))
+
+    def std(self) -> dict[str, float]:
+        """Standard deviation of each identified parameter's log (its relative uncertainty)."""
+        return {p.name: float(math.sqrt(self.covariance[i, i])) for i, p in enumerate(self.parameters)}
+
+    def interval(self, name: str) -> tuple[float, float]:
+        """The confidence interval of a parameter at `level` (symmetric in the log)."""
+        s = self.std()[name] * self.z_quantile
+        return self.values[name] * math.exp(-s), self.values[name] * math.exp(s)
+
+    def correlation(self) -> np.ndarray:
+        d = np.sqrt(np.diag(self.covariance))
+        return self.covariance / np.outer(d, d)
+
+    def combinations(self) -> list[dict]:
+        """Per material with both properties in the first fit: the relative
+        uncertainty of its conductivity and heat capacity and of the
+        combinations the data may determine instead, diffusivity k/(rho c)
+        and effusivity sqrt(k rho c) (from that fit's covariance)."""
+        idx = {p: i for i, p in enumerate(self.full_parameters)}
+        out = []
+        for m in dict.fromkeys(p.material for p in self.full_parameters):
+            k, c = Parameter(m, "conductivity"), Parameter(m, "heat_capacity")
+            if k not in idx or c not in idx:
+                continue
+            C = self.full_covariance[np.ix_([idx[k], idx[c]], [idx[k], idx[c]])]
+            var = lambda a, b: float(np.array([a, b]) @ C @ np.array([a, b]))  # noqa: E731
+            out.append({"material": m, "conductivity": math.sqrt(C[0, 0]), "heat_capacity": math.sqrt(C[1, 1]),
+                        "diffusivity": math.sqrt(var(1.0, -1.0)), "effusivity": math.sqrt(var(0.5, 0.5)),
+                        "correlation": float(C[0, 1] / math.sqrt(C[0, 0] * C[1, 1]))})
+        return out
+
+    def report(self) -> str:
+        """The fit, its intervals, correlations and identifiability, as text."""
+        pct = round(100 * self.level)
+        lines = [f"{self.experiment.spec.name}: {sum(m.values.size for m in self.experiment.measurements.values())} "
+                 f"readings of {len(self.experiment.measurements)} camera(s), {self.runs} forward runs"]
+        for n, s in self.noise.items():
+            lines.append(f"  camera {n}: noise {s:.3g} K, fit rms {self.rms[n]:.3g} K")
+        lines.append(f"identified ({pct} % intervals; at {self.experiment.spec.temperature - 273.15:g} degC):")
+        for p in self.parameters:
+            lo, hi = self.interval(p.name)
+            lines.append(f"  {p.name:<28} {self.values[p.name]:.4g} {p.unit}  [{lo:.4g}, {hi:.4g}]  "
+                         f"(+-{100 * self.std()[p.name]:.2g} %; base {self.base[p.name]:.4g})")
+        if len(self.parameters) > 1:
+            c = self.correlation()
+            lines.append("correlation:")
+            for i, p in enumerate(self.parameters):
+                lines.append(f"  {p.name:<28} " + " ".join(f"{c[i, j]:+.2f}" for j in range(len(self.parameters))))
+        for p in self.held:
+            lines.append(f"not identified, held at the base tire's value: {p.name} ({self.base[p.name]:.4g} {p.unit})")
+        limit = self.max_relative_uncertainty
+        for c in self.combinations():
+            k_ok, c_ok = c["conductivity"] <= limit, c["heat_capacity"] <= limit
+            if k_ok and c_ok:
+                continue
+            got = [n for n in ("diffusivity", "effusivity") if c[n] <= limit]
+            which = f"it determines their {' and '.join(got)} (+-{', +-'.join(f'{100 * c[n]:.2g} %' for n in got)})" \
+                if got else "nor their diffusivity or effusivity"
+            lines.append(f"cannot separate {c['material']}'s conductivity and heat capacity (+-{100 * c['conductivity']:.2g} "
+                         f"and +-{100 * c['heat_capacity']:.2g} %, correlation {c['correlation']:+.2f}): {which}")
+        for s in self.suggestions:
+            if s["identified"]:
+                lines.append(f"  {s['change']}: would identify {', '.join(s['identified'])}")
+            else:
+                lines.append(f"  {s['change']}: would identify none of them")
+        for s in self.starts[1:]:
+            if s["distinct"]:
+                lines.append(f"start {s['start']}: another minimum, cost {s['cost']:.6g} against {self.starts[0]['cost']:.6g}")
+        return "\n".join(lines)
+
+
+def _fit_local(problem: Problem, z0: np.ndarray, bound: float):
+    from scipy.optimize import least_squares
+
+    return least_squares(problem.residuals, z0, jac=lambda z: problem.jacobian(z), bounds=(-bound, bound),
+                         method="trf", x_scale=1.0, xtol=1e-10, ftol=1e-12, gtol=1e-12, max_nfev=60)
+
+
+def _covariance(jac: np.ndarray) -> np.ndarray:
+    """(J^T J)^-1 by the SVD; a direction the data do not see gets an infinite variance."""
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    with np.errstate(divide="ignore"):
+        inv = np.where(s > s.max() * 1e-12, 1.0 / s**2, np.inf) if s.size else s
+    return (vt.T * inv) @ vt if np.all(np.isfinite(inv)) else _pinv_with_inf(vt, inv)
+
+
+def _pinv_with_inf(vt: np.ndarray, inv: np.ndarray) -> np.ndarray:
+    finite = np.where(np.isfinite(inv), inv, 0.0)
+    c = (vt.T * finite) @ vt
+    # a parameter that takes part in an unseen direction is undetermined
+    unseen = np.any(np.abs(vt[~np.isfinite(inv)]) > 1e-6, axis=0)
+    c[unseen, :] = c[:, unseen] = 0.0
+    c[unseen, unseen] = np.inf
+    return c
+
+
+def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: int = 0,
+        suggest: bool = True) -> Fit:
+    """Fits the experiment's parameters to its measurements, starting from
+    the tire's properties at the sample's temperature.
+
+    1. Each camera's noise: given, or estimated from its records alone
+       (`record_noise`).
+    2. Screening: the Jacobian at the base tire; a parameter whose standard
+       deviation there is over 3 times `max_relative_uncertainty` is held
+       at its base value (the linearisation's margin), the rest fitted.
+    3. The fit (from the base, and from `starts - 1` Latin-hypercube
+       points); then any fitted parameter whose standard deviation at the
+       solution is over the limit is held too and the rest refitted.
+    4. The covariance of the identified parameters, (J^T J)^-1 times the
+       reduced chi-square where that exceeds 1 (a misfit widens the
+       intervals, never narrows them); and, for the report, that of every
+       listed parameter at the solution.
+    """
+    spec = experiment.spec.fit
+    base = experiment.laminate(tire)
+    params = parameters_of(base, spec.parameters, experiment.where)
+    bound = math.log(spec.bounds)
+    limit = spec.max_relative_uncertainty
+    measured = experiment.measurements
+    noise = {n: experiment.spec.cameras[n].noise or record_noise(m.values) for n, m in measured.items()}
+    runs = 0
+
+    def problem_of(free: list[Parameter], z: dict[Parameter, float]) -> Problem:
+        p = Problem(experiment, base, free, noise, fixed={q: z.get(q, 0.0) for q in params if q not in free})
+        p.runs = runs
+        return p
+
+    z: dict[Parameter, float] = {}
+    screen = problem_of(params, z)
+    std0 = np.sqrt(np.diag(_covariance(screen.jacobian(np.zeros(len(params))))))
+    runs = screen.runs
+    free = [p for p, s in zip(params, std0) if s <= 3 * limit]
+    sols = []
+    while free:
+        problem = problem_of(free, {})
+        z0s = [np.zeros(len(free))]
+        n_starts = spec.starts if starts is None else starts
+        if n_starts > 1 and not sols:
+            from scipy.stats import qmc
+
+            z0s += list(qmc.scale(qmc.LatinHypercube(d=len(free), seed=seed).random(n_starts - 1),
+                                  [-0.8 * bound] * len(free), [0.8 * bound] * len(free)))
+        tried = [_fit_local(problem, z0, bound) for z0 in z0s]
+        best = min(tried, key=lambda r: r.cost)
+        if not sols:
+            sols = tried
+        z = dict(zip(free, best.x))
+        jac = problem.jacobian(best.x)
+        runs = problem.runs
+        chi2 = 2.0 * best.cost / max(jac.shape[0] - len(free), 1)
+        cov = _covariance(jac) * max(1.0, chi2)
+        std = np.sqrt(np.diag(cov))
+        out = [p for p, s in zip(free, std) if not s <= limit]
+        if not out:
+            break
+        free = [p for p in free if p not in out]
+    if not free:
+        cov, chi2 = np.zeros((0, 0)), 1.0
+    held = [p for p in params if p not in free]
+    final = problem_of(free, z)
+    zf = np.array([z[p] for p in free])
+    fitted = final.predict(zf)
+    whole = problem_of(params, z)
+    full_cov = _covariance(whole.jacobian(np.array([z.get(p, 0.0) for p in params]))) * max(1.0, chi2)
+    runs = whole.runs + 1
+    rms = {n: float(np.sqrt(np.mean((fitted[n] - m.values) ** 2))) for n, m in measured.items()}
+    base_values = {p.name: _base_value(base, p) for p in params}
+    result = Fit(experiment=experiment, tire=tire, parameters=free, base=base_values,
+                 values={p.name: base_values[p.name] * math.exp(z[p]) for p in free},
+                 covariance=cov, noise=noise, level=spec.level, held=held,
+                 full_parameters=params, full_covariance=full_cov, fitted=fitted, rms=rms, runs=runs,
+                 max_relative_uncertainty=limit)
+    ranked = sorted(sols, key=lambda r: r.cost)
+    result.starts = [{"start": i, "cost": float(r.cost),
+                      "distinct": bool(np.max(np.abs(r.x - ranked[0].x)) > 0.01 and r.cost > ranked[0].cost * (1 + 1e-6))}
+                     for i, r in enumerate(ranked)]
+    if held and suggest:
+        result.suggestions = suggestions(experiment, base, params, noise, limit, held)
+        result.runs += sum(len(params) + 1 for _ in result.suggestions)
+    return result
+
+
+def record_noise(values: np.ndarray) -> float:
+    """A camera's noise from its records alone: the robust spread of the
+    second differences in time of each pixel's history (for white noise
+    sigma, x[i+1] - 2 x[i] + x[i-1] has the deviation sqrt(6) sigma; the
+    smooth signal adds little, and the median ignores the frames at the
+    laser's switching)."""
+    d2 = np.diff(values, n=2, axis=0).ravel()
+    if d2.size == 0:
+        raise ParameterError("a camera with fewer than 3 frames: give its noise")
+    return max(float(np.median(np.abs(d2)) / 0.674489750196 / math.sqrt(6.0)), 1e-6)
+
+
+def _base_value(layers: list[Layer], p: Parameter) -> float:
+    return next(getattr(l, p.property) for l in layers if l.material == p.material)
+
+
+#: The changes of the experiment the identifiability report tries: (what, the change).
+VARIANTS = (
+    ("a spot half as wide", {"radius": 0.5}),
+    ("a spot twice as wide", {"radius": 2.0}),
+    ("heating and recording three times as long", {"duration": 3.0}),
+    ("twice the laser power", {"power": 2.0}),
+)
+
+
+def suggestions(experiment: Experiment, base: list[Layer], params: list[Parameter], noise: dict[str, float],
+                limit: float, held: list[Parameter]) -> list[dict]:
+    """For each variant of the experiment (same cameras, pixels, frame rate
+    and noise), which of the `held` parameters its Jacobian at the base
+    tire would determine within `limit` (all of `params` free)."""
+    spec = experiment.spec
+    out = []
+    for what, change in VARIANTS:
+        laser = spec.laser
+        duration = spec.duration
+        if "radius" in change:
+            radius = laser.radius * change["radius"]
+            if radius >= spec.grid.half_width:
+                continue
+            laser = laser.model_copy(update={"radius": radius})
+        if "power" in change:
+            laser = laser.model_copy(update={"power": laser.power * change["power"]})
+        cams = {}
+        for n, m in experiment.measurements.items():
+            times = m.times
+            if "duration" in change:
+                rate = (len(times) - 1) / (times[-1] - times[0])
+                times = times[0] + np.arange(round((times[-1] - times[0]) * change["duration"] * rate) + 1) / rate
+            cams[n] = (times, m.pixels)
+        if "duration" in change:
+            duration = spec.duration * change["duration"]
+            laser = laser.model_copy(update={"on": laser.on * change["duration"], "off": laser.off * change["duration"]})
+        variant = Experiment(spec.model_copy(update={"laser": laser, "duration": duration}), experiment.where,
+                             experiment.folder)
+
+        def run(z, variant=variant, cams=cams):
+            factors = {(p.material, p.property): math.exp(v) for p, v in zip(params, z)}
+            out = variant.run(scaled(base, factors), cameras=cams)
+            return np.concatenate([(out[n] / noise[n]).ravel() for n in cams])
+
+        z0 = np.zeros(len(params))
+        r0 = run(z0)
+        jac = np.column_stack([(run(z0 + JACOBIAN_STEP * np.eye(len(params))[i]) - r0) / JACOBIAN_STEP
+                               for i in range(len(params))])
+        std = np.sqrt(np.diag(_covariance(jac)))
+        out.append({"change": what,
+                    "identified": [p.name for p, s in zip(params, std) if p in held and s <= limit],
+                    "std": {p.name: float(s) for p, s in zip(params, std)}})
+    return out
