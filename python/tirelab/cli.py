@@ -312,6 +312,33 @@ def fmu_export(
     out.print(f"{path}: FMI 3.0 co-simulation, model identifier {fmu.MODEL_IDENTIFIER}, {fmu.PLATFORM}")
 
 
+@app.command("characterize")
+def characterize(
+    experiment_file: Path = typer.Argument(..., help="EXPERIMENT.yaml: the laser, faces, cameras and their files"),
+    tire: str = typer.Option(..., "--tire", help="the base tire (shipped name or YAML file)"),
+    out_file: Path = typer.Option(..., "--out", help="the fitted tire to write (.yaml)"),
+    figure: Optional[Path] = typer.Option(None, help="measured against fitted curves (default: beside --out, .png)"),
+    starts: Optional[int] = typer.Option(None, min=1, max=64, help="local fits from spread starts (default: the "
+                                         "experiment's fit.starts)"),
+):
+    """Identify the layers' conductivity and heat capacity from a laser heating test: fit the experiment's 3D
+    model to the cameras' records, print the values with their confidence intervals, correlations and what
+    the test cannot identify (and which change of it would), and write the fitted tire (the base tire with
+    the identified properties and the fit's covariance) and a figure."""
+    from .characterization import Experiment, fit
+    from .characterization.output import figure as draw, write_fitted_tire
+
+    if out_file.suffix.lower() not in (".yaml", ".yml"):
+        raise ParameterError(f"--out {out_file}: the fitted tire is a YAML file (.yaml)")
+    if not out_file.parent.is_dir():
+        raise ParameterError(f"--out {out_file}: no folder {out_file.parent}")
+    result = fit(Experiment.load(experiment_file), Tire.load(tire), starts=starts)
+    out.print(result.report(), markup=False, highlight=False)
+    write_fitted_tire(result, out_file)
+    picture = draw(result, figure or out_file.with_suffix(".png"))
+    out.print(f"fitted tire {out_file}; figure {picture}")
+
+
 @tires_app.command("list")
 def tires_list():
     """List the shipped tires."""

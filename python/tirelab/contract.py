@@ -528,9 +528,7 @@ class Camera(CoreModel):
 
 class ExperimentConfig(CoreModel):
     layers: list[ExperimentLayer]
-    half_width: float
-    in_plane_cells: int
-    in_plane_growth: float
+    in_plane_edges: list[float]
     laser: Laser
     outer: FaceExchange
     inner: FaceExchange

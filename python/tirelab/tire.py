@@ -430,6 +430,37 @@ class MechanicsSpec(Spec):
     grip: GripSpec | None = None
 
 
+class CharacterizationSpec(Spec):
+    """What a laser characterization identified (`tirelab characterize`):
+    the values at the sample's temperature and the covariance of their
+    natural logs, for carrying the fit's uncertainty forward."""
+
+    source: Source
+    temperature: Temperature
+    level: float = Field(gt=0, lt=1)
+    #: `material.property`, property conductivity or heat_capacity.
+    parameters: list[str]
+    values: list[Annotated[float, Field(gt=0)]]
+    log_covariance: list[list[float]]
+    not_identified: list[str] = []
+
+    @model_validator(mode="after")
+    def _shape(self):
+        n = len(self.parameters)
+        if len(self.values) != n:
+            raise ValueError(f"values: {len(self.values)} for {n} parameters")
+        c = np.asarray(self.log_covariance, float).reshape(-1) if self.log_covariance else np.zeros(0)
+        if c.size != n * n or any(len(row) != n for row in self.log_covariance):
+            raise ValueError(f"log_covariance must be {n} x {n}")
+        c = c.reshape(n, n)
+        if not np.allclose(c, c.T, rtol=1e-9, atol=0) or (n and np.linalg.eigvalsh(c).min() < -1e-12 * max(1e-300, np.abs(c).max())):
+            raise ValueError("log_covariance must be symmetric and positive semi-definite")
+        for name in self.parameters:
+            if name.partition(".")[2] not in ("conductivity", "heat_capacity"):
+                raise ValueError(f"parameter '{name}': expected material.conductivity or material.heat_capacity")
+        return self
+
+
 class TireSpec(Spec):
     name: str
     description: str
@@ -444,6 +475,7 @@ class TireSpec(Spec):
     heat_exchange: HeatExchange
     wheel: WheelSpec | None = None
     mechanics: MechanicsSpec | None = None
+    characterization: CharacterizationSpec | None = None
 
     @model_validator(mode="after")
     def _layers(self):
@@ -452,6 +484,9 @@ class TireSpec(Spec):
         for name, layer in self.layers.items():
             if layer.material not in self.materials:
                 raise ValueError(f"layer {name} uses unknown material '{layer.material}'")
+        for name in self.characterization.parameters if self.characterization else []:
+            if name.partition(".")[0] not in self.materials:
+                raise ValueError(f"characterization: parameter '{name}' names no material of the tire")
         if self.wheel is not None and self.wheel.enabled and self.wheel.sidewall.material not in self.materials:
             raise ValueError(f"wheel.sidewall uses unknown material '{self.wheel.sidewall.material}'")
         return self

@@ -36,13 +36,14 @@ class LaserSpec(Spec):
     #: The 1/e^2 radius of a Gaussian beam, the radius of a top-hat one.
     radius: Length
     profile: Literal["gaussian", "top_hat"] = "gaussian"
-    on: Time = 0.0
-    off: Duration
+    #: When it is switched on and off (YAML reads the keys `on` and `off` as booleans).
+    start: Time = 0.0
+    stop: Duration
 
     @model_validator(mode="after")
     def _order(self):
-        if self.off <= self.on:
-            raise ValueError(f"off ({self.off:g} s) must come after on ({self.on:g} s)")
+        if self.stop <= self.start:
+            raise ValueError(f"stop ({self.stop:g} s) must come after start ({self.start:g} s)")
         return self
 
 
@@ -72,13 +73,34 @@ class CameraSpec(Spec):
 
 class GridSpec(Spec):
     #: Half the side of the modelled square (the far edges adiabatic).
-    half_width: Length = 0.03
-    in_plane_cells: int = Field(20, ge=2, le=400)
-    #: Growth of the in-plane cells from the spot outwards.
-    in_plane_growth: float = Field(1.15, ge=1, le=1.5)
-    #: Cells through each layer: as many as keep them this thin (at least 2).
+    half_width: Length = 0.04
+    #: In-plane cells this wide out to `fine_radius` (default: the farthest
+    #: pixel, at least twice the spot's radius), then growing by
+    #: `in_plane_growth` out to the half width.
+    in_plane_cell: Length = 0.5e-3
+    fine_radius: Length | None = None
+    in_plane_growth: float = Field(1.2, ge=1, le=1.5)
+    #: Cells through the laminate: this thin at the tread surface, growing
+    #: by `depth_growth` inwards up to `max_cell_depth` (the laser's heat
+    #: enters at the surface: the steepest gradients are there).
+    surface_cell_depth: Length = 0.05e-3
+    depth_growth: float = Field(1.3, ge=1, le=2)
     max_cell_depth: Length = 0.4e-3
-    dt: Duration = 0.1
+    dt: Duration = 0.25
+
+    def edges(self, fine_radius: float) -> list[float]:
+        """The in-plane cell edges from the spot's centre to the half width, m."""
+        fine = min(self.fine_radius or fine_radius, self.half_width)
+        n = max(1, round(fine / self.in_plane_cell))
+        e = list(np.linspace(0.0, fine, n + 1))
+        w = fine / n
+        while e[-1] < self.half_width - 1e-12:
+            w *= self.in_plane_growth
+            # the last cell is stretched rather than left a sliver
+            e.append(self.half_width if e[-1] + 1.5 * w >= self.half_width else e[-1] + w)
+        if len(e) - 1 > 400:
+            raise ValueError(f"{len(e) - 1} in-plane cells (at most 400): widen grid.in_plane_cell")
+        return [float(x) for x in e]
 
 
 class FitSpec(Spec):
@@ -136,18 +158,30 @@ def at_temperature(table, si_unit: str, temperature: float) -> float:
     return float(np.interp(temperature, t.temperature, t.value))
 
 
-def laminate(tire: Tire, temperature: float, max_cell_depth: float) -> list[Layer]:
+def laminate(tire: Tire, temperature: float, grid: GridSpec) -> list[Layer]:
     """The tire's six layers under the spot, tread surface first, with
-    their materials' properties at `temperature` (K)."""
+    their materials' properties at `temperature` (K), cut into the cells of
+    `grid` (a Layer per run of equal cells: at most `max_cell_depth`, from
+    `surface_cell_depth` at the surface growing by `depth_growth`)."""
     spec = tire.spec
-    out = []
+    out: list[Layer] = []
+    size = grid.surface_cell_depth
     for name, layer in spec.layers.items():
         m = spec.materials[layer.material]
         k = at_temperature(m.conductivity, "W/(m*K)", temperature)
         c = at_temperature(m.specific_heat, "J/(kg*K)", temperature)
-        cells = max(2, math.ceil(layer.thickness / max_cell_depth - 1e-9))
-        out.append(Layer(name, layer.material, layer.thickness, cells, k, m.density * c,
-                         tuple(float(r) for r in layer.conductivity_ratio)))
+        ratio = tuple(float(r) for r in layer.conductivity_ratio)
+        left = layer.thickness
+        while left > 1e-12:
+            if size >= grid.max_cell_depth or size * grid.depth_growth >= left:
+                # the rest in equal cells no thicker than the size reached
+                n = max(1, math.ceil(left / min(size, grid.max_cell_depth) - 1e-9))
+                out.append(Layer(name, layer.material, left, n, k, m.density * c, ratio))
+                size = min(size * grid.depth_growth ** n, grid.max_cell_depth)
+                break
+            out.append(Layer(name, layer.material, size, 1, k, m.density * c, ratio))
+            left -= size
+            size = min(size * grid.depth_growth, grid.max_cell_depth)
     return out
 
 
@@ -206,7 +240,7 @@ class Experiment:
         return Experiment(self.spec, self.where, self.folder, measurements)
 
     def laminate(self, tire: Tire) -> list[Layer]:
-        return laminate(tire, self.spec.temperature, self.spec.grid.max_cell_depth)
+        return laminate(tire, self.spec.temperature, self.spec.grid)
 
     def config(self, layers: list[Layer], cameras: dict[str, tuple[np.ndarray, np.ndarray]],
                dt: float | None = None) -> core.ExperimentConfig:
@@ -221,13 +255,21 @@ class Experiment:
             layers=[core.ExperimentLayer(name=l.name, thickness=l.thickness, heat_capacity=l.heat_capacity,
                                          conductivity=l.conductivity, conductivity_ratio=list(l.conductivity_ratio),
                                          cells=l.cells) for l in layers],
-            half_width=s.grid.half_width, in_plane_cells=s.grid.in_plane_cells, in_plane_growth=s.grid.in_plane_growth,
+            in_plane_edges=self.edges(cameras),
             laser=core.Laser(power=s.laser.power, absorptivity=s.laser.absorptivity, radius=s.laser.radius,
-                             profile=s.laser.profile, on=s.laser.on, off=s.laser.off),
+                             profile=s.laser.profile, on=s.laser.start, off=s.laser.stop),
             outer=faces["outer"], inner=faces["inner"], initial_temperature=s.temperature,
             dt=s.grid.dt if dt is None else dt, duration=s.duration,
             cameras=[core.Camera(face=s.cameras[name].face, pixels=[core.Pixel(x=float(x), y=float(y)) for x, y in px],
                                  times=[float(t) for t in times]) for name, (times, px) in cameras.items()])
+
+    def edges(self, cameras: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[float]:
+        """The in-plane cell edges: fine out to the farthest pixel (at least twice the spot's radius)."""
+        far = max([float(np.abs(px).max()) for _, px in cameras.values() if len(px)] + [2.0 * self.spec.laser.radius])
+        try:
+            return self.spec.grid.edges(far)
+        except ValueError as e:
+            raise ParameterError(f"{self.where}: grid: {e}") from None
 
     def run(self, layers: list[Layer], cameras: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
             dt: float | None = None) -> dict[str, np.ndarray]:

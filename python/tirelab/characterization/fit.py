@@ -202,7 +202,7 @@ def _fit_local(problem: Problem, z0: np.ndarray, bound: float):
     from scipy.optimize import least_squares
 
     return least_squares(problem.residuals, z0, jac=lambda z: problem.jacobian(z), bounds=(-bound, bound),
-                         method="trf", x_scale=1.0, xtol=1e-10, ftol=1e-12, gtol=1e-12, max_nfev=60)
+                         method="trf", x_scale=1.0, xtol=1e-7, ftol=1e-9, gtol=1e-10, max_nfev=40)
 
 
 def _covariance(jac: np.ndarray) -> np.ndarray:
@@ -361,7 +361,8 @@ def suggestions(experiment: Experiment, base: list[Layer], params: list[Paramete
             cams[n] = (times, m.pixels)
         if "duration" in change:
             duration = spec.duration * change["duration"]
-            laser = laser.model_copy(update={"on": laser.on * change["duration"], "off": laser.off * change["duration"]})
+            laser = laser.model_copy(update={"start": laser.start * change["duration"],
+                                             "stop": laser.stop * change["duration"]})
         variant = Experiment(spec.model_copy(update={"laser": laser, "duration": duration}), experiment.where,
                              experiment.folder)
 

@@ -20,7 +20,8 @@
 //!   order in the grid).
 //! - Time: Douglas' ADI (the explicit predictor, then one implicit
 //!   correction per direction, each a set of tridiagonal solves; Crank-
-//!   Nicolson weighting): second order in dt, unconditionally stable.
+//!   Nicolson weighting): second order in dt, unconditionally stable. After
+//!   each switch of the laser the steps start at dt / 32 and double.
 //! - Cameras: the face temperature field at pixel positions (bilinear
 //!   between cell centres, mirrored at the symmetry planes), at their frame
 //!   times.
@@ -112,13 +113,10 @@ pub struct Camera {
 #[serde(deny_unknown_fields)]
 pub struct ExperimentConfig {
     pub layers: Vec<ExperimentLayer>,
-    /// Half the sample's side along x and y, m (the domain is 0..half_width).
-    pub half_width: f64,
-    /// In-plane cells along each of x and y over the half width.
-    pub in_plane_cells: usize,
-    /// Growth of the in-plane cells from the spot outwards (1: uniform).
-    #[serde(default = "one")]
-    pub in_plane_growth: f64,
+    /// The in-plane cells' edges along each of x and y, m, from the spot's
+    /// centre (0) to half the sample's side (the domain is the quarter
+    /// 0..half width squared).
+    pub in_plane_edges: Vec<f64>,
     pub laser: Laser,
     pub outer: FaceExchange,
     pub inner: FaceExchange,
@@ -131,9 +129,6 @@ pub struct ExperimentConfig {
     pub cameras: Vec<Camera>,
 }
 
-fn one() -> f64 {
-    1.0
-}
 
 
 fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
@@ -145,6 +140,11 @@ fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
 }
 
 impl ExperimentConfig {
+    /// Half the sample's side, m.
+    pub fn half_width(&self) -> f64 {
+        *self.in_plane_edges.last().unwrap_or(&0.0)
+    }
+
     pub fn from_json(text: &str) -> Result<Self, ConfigError> {
         crate::contract::from_json("experiment", text)
     }
@@ -164,22 +164,23 @@ impl ExperimentConfig {
                 return Err(ConfigError::new(&key("cells"), "1 to 200"));
             }
         }
-        positive("half_width", self.half_width)?;
-        if self.in_plane_cells < 2 || self.in_plane_cells > 400 {
-            return Err(ConfigError::new("in_plane_cells", "2 to 400"));
+        let e = &self.in_plane_edges;
+        if e.len() < 3 || e.len() > 401 {
+            return Err(ConfigError::new("in_plane_edges", &format!("{} edges: 2 to 400 cells", e.len().saturating_sub(1))));
         }
-        if !(self.in_plane_growth >= 1.0 && self.in_plane_growth <= 1.5) {
-            return Err(ConfigError::new("in_plane_growth", &format!("{}: 1 to 1.5", self.in_plane_growth)));
+        if e[0] != 0.0 || e.windows(2).any(|w| !(w[1] > w[0]) || !w[1].is_finite()) {
+            return Err(ConfigError::new("in_plane_edges", "must start at 0 and increase"));
         }
+        let half_width = self.half_width();
         let l = &self.laser;
         positive("laser.power", l.power)?;
         positive("laser.radius", l.radius)?;
         if !(l.absorptivity > 0.0 && l.absorptivity <= 1.0) {
             return Err(ConfigError::new("laser.absorptivity", &format!("{}: in (0, 1]", l.absorptivity)));
         }
-        if l.radius >= self.half_width {
+        if l.radius >= half_width {
             return Err(ConfigError::new("laser.radius", &format!(
-                "{} m: the spot is larger than the sample's half width {} m", l.radius, self.half_width)));
+                "{} m: the spot is larger than the sample's half width {} m", l.radius, half_width)));
         }
         if !(l.on >= 0.0 && l.off > l.on && l.off.is_finite()) {
             return Err(ConfigError::new("laser.off", &format!("on {} s, off {} s: 0 <= on < off", l.on, l.off)));
@@ -208,25 +209,13 @@ impl ExperimentConfig {
                 return Err(ConfigError::new(&format!("cameras.{i}.times"), &format!(
                     "{t} s is outside the run (0 to {} s)", self.duration)));
             }
-            if let Some(p) = c.pixels.iter().find(|p| !(p.x.abs() <= self.half_width && p.y.abs() <= self.half_width)) {
+            if let Some(p) = c.pixels.iter().find(|p| !(p.x.abs() <= half_width && p.y.abs() <= half_width)) {
                 return Err(ConfigError::new(&format!("cameras.{i}.pixels"), &format!(
-                    "({}, {}) m is off the sample (half width {} m)", p.x, p.y, self.half_width)));
+                    "({}, {}) m is off the sample (half width {} m)", p.x, p.y, half_width)));
             }
         }
         Ok(())
     }
-}
-
-/// Cell edges from 0 to `half`, growing by `growth` from the first.
-fn edges(half: f64, n: usize, growth: f64) -> Vec<f64> {
-    let w: Vec<f64> = (0..n).map(|i| growth.powi(i as i32)).collect();
-    let total: f64 = w.iter().sum();
-    let mut e = vec![0.0];
-    for wi in w {
-        e.push(e.last().unwrap() + half * wi / total);
-    }
-    e[n] = half;
-    e
 }
 
 /// The laser's power (W, absorbed) into [x0, x1] x [y0, y1] of the quarter plane.
@@ -263,6 +252,10 @@ fn disc_area(a: f64, x0: f64, x1: f64, y0: f64, y1: f64) -> f64 {
     area += f(curve_end) - f(full_end) - y0 * (curve_end - full_end);
     area.max(0.0)
 }
+
+/// The first step after a switch of the laser, as a share of dt; each step
+/// then is at most the time since the switch plus this (doubling).
+const RAMP_FIRST: f64 = 1.0 / 32.0;
 
 /// The experiment's grid, its coefficients and state.
 ///
@@ -321,8 +314,8 @@ struct Work {
 impl LaserExperiment {
     pub fn new(cfg: ExperimentConfig) -> Result<Self, ConfigError> {
         cfg.validate()?;
-        let nx = cfg.in_plane_cells;
-        let xe = edges(cfg.half_width, nx, cfg.in_plane_growth);
+        let xe = cfg.in_plane_edges.clone();
+        let nx = xe.len() - 1;
         let (mut ze, mut cap, mut kz, mut kxy) = (vec![0.0], vec![], vec![], vec![]);
         for l in &cfg.layers {
             for _ in 0..l.cells {
@@ -438,9 +431,12 @@ impl LaserExperiment {
         (ts, h)
     }
 
-    /// The face temperature field, K, one per (x, y) cell, laser as at `time`.
+    /// The face temperature field, K, one per (x, y) cell. The laser is as
+    /// it was just before `time`: the face temperature is continuous in
+    /// time, and at a switch the half cell with the flux it had is the
+    /// accurate one (the other would jump by q dz / (2 k)).
     pub fn face_field(&self, face: Face) -> Vec<f64> {
-        let share = if self.time >= self.cfg.laser.on && self.time < self.cfg.laser.off { 1.0 } else { 0.0 };
+        let share = if self.time > self.cfg.laser.on && self.time <= self.cfg.laser.off { 1.0 } else { 0.0 };
         (0..self.nx * self.nx).map(|s| self.face_temperature(s, face, share).0).collect()
     }
 
@@ -625,36 +621,56 @@ impl LaserExperiment {
         self.time += dt;
     }
 
-    /// The camera's reading of a face field at its pixels (bilinear between
-    /// cell centres; mirrored at x = 0 and y = 0; held at the far edges).
+    /// The camera's reading of a face field at its pixels: cubic (Lagrange,
+    /// the four nearest cell centres) along x and y, the field's mirror
+    /// images across the planes of symmetry among them; held beyond the last
+    /// centre. A second-order field sampled linearly between centres would
+    /// add h^2/8 of its curvature, degrees at a spot's peak.
     pub fn sample(&self, field: &[f64], pixels: &[Pixel]) -> Vec<f64> {
-        let centres: Vec<f64> = (0..self.nx).map(|i| 0.5 * (self.xe[i] + self.xe[i + 1])).collect();
-        let locate = |x: f64| -> (usize, usize, f64) {
+        let nx = self.nx as isize;
+        let centre = |m: isize| -> f64 {
+            // m < 0: the mirror image of cell -m - 1
+            let c = |i: usize| 0.5 * (self.xe[i] + self.xe[i + 1]);
+            if m < 0 { -c((-m - 1) as usize) } else { c(m as usize) }
+        };
+        let cell = |m: isize| -> usize { if m < 0 { (-m - 1) as usize } else { m as usize } };
+        let weights = |x: f64| -> ([usize; 4], [f64; 4]) {
             let x = x.abs();
-            if x <= centres[0] {
-                return (0, 0, 0.0); // within the first half cell: mirrored, the field is flat at 0
+            if x >= centre(nx - 1) {
+                return ([self.nx - 1; 4], [1.0, 0.0, 0.0, 0.0]);
             }
-            if x >= centres[self.nx - 1] {
-                return (self.nx - 1, self.nx - 1, 0.0);
+            // the interval [centre(i), centre(i + 1)) holding x, i from -1
+            let mut i = (0..nx).find(|&m| centre(m) > x).unwrap() - 1;
+            i = i.clamp(-1, nx - 2);
+            let first = (i - 1).clamp(-2, nx - 4);
+            let nodes: [isize; 4] = [first, first + 1, first + 2, first + 3];
+            let mut w = [1.0; 4];
+            for (a, &ma) in nodes.iter().enumerate() {
+                for &mb in nodes.iter().filter(|&&mb| mb != ma) {
+                    w[a] *= (x - centre(mb)) / (centre(ma) - centre(mb));
+                }
             }
-            let i = centres.partition_point(|&c| c <= x) - 1;
-            (i, i + 1, (x - centres[i]) / (centres[i + 1] - centres[i]))
+            (nodes.map(cell), w)
         };
         pixels
             .iter()
             .map(|p| {
-                let (i0, i1, fx) = locate(p.x);
-                let (j0, j1, fy) = locate(p.y);
-                let at = |i: usize, j: usize| field[j * self.nx + i];
-                (1.0 - fy) * ((1.0 - fx) * at(i0, j0) + fx * at(i1, j0)) + fy * ((1.0 - fx) * at(i0, j1) + fx * at(i1, j1))
+                let (ix, wx) = weights(p.x);
+                let (iy, wy) = weights(p.y);
+                let mut v = 0.0;
+                for (&j, &b) in iy.iter().zip(&wy) {
+                    for (&i, &a) in ix.iter().zip(&wx) {
+                        v += a * b * field[j * self.nx + i];
+                    }
+                }
+                v
             })
             .collect()
     }
 
     /// Runs the experiment: each camera's frames at its frame times,
     /// frame-major, pixels in order. The steps are cut so that every frame
-    /// time and the laser's on and off times are step ends; a frame at a
-    /// switching time sees the laser as it is after the switch.
+    /// time and the laser's on and off times are step ends.
     pub fn run(&mut self) -> Vec<Vec<f64>> {
         let cfg = self.cfg.clone();
         let mut marks: Vec<f64> = vec![cfg.laser.on, cfg.laser.off, cfg.duration];
@@ -673,9 +689,14 @@ impl LaserExperiment {
             }
         };
         record(self, &mut frames, &mut next);
+        let switches = [0.0, cfg.laser.on, cfg.laser.off];
         for &mark in &marks {
             while mark - self.time > 1e-9 {
-                let h = cfg.dt.min(mark - self.time);
+                // after a switch of the laser the field changes fastest: the steps start
+                // at dt / 32 and double up to dt (second order is kept; the jump is resolved)
+                let since = switches.iter().map(|s| self.time - s).filter(|d| *d >= -1e-12).fold(f64::INFINITY, f64::min);
+                let ramp = RAMP_FIRST * cfg.dt + since;
+                let h = cfg.dt.min(ramp).min(mark - self.time);
                 // a sliver left before the mark goes into this step
                 let h = if mark - self.time - h < 1e-6 * cfg.dt { mark - self.time } else { h };
                 self.step(h);

@@ -4,12 +4,18 @@
 
 use super::*;
 
+/// Cell edges from 0 to `half`, growing by `growth` from the first.
+fn graded(half: f64, n: usize, growth: f64) -> Vec<f64> {
+    let total: f64 = (0..n).map(|i| growth.powi(i as i32)).sum();
+    let mut e: Vec<f64> = (0..=n).map(|i| half * (0..i).map(|j| growth.powi(j as i32)).sum::<f64>() / total).collect();
+    e[n] = half;
+    e
+}
+
 fn config(layers: Vec<ExperimentLayer>, n: usize, dt: f64, duration: f64) -> ExperimentConfig {
     ExperimentConfig {
         layers,
-        half_width: 0.02,
-        in_plane_cells: n,
-        in_plane_growth: 1.1,
+        in_plane_edges: graded(0.02, n, 1.1),
         laser: Laser { power: 2.0, absorptivity: 0.9, radius: 0.002, profile: LaserProfile::Gaussian, on: 0.0, off: 1e9 },
         outer: FaceExchange { convection: 0.0, emissivity: 0.0, ambient: 300.0 },
         inner: FaceExchange { convection: 0.0, emissivity: 0.0, ambient: 300.0 },
@@ -83,8 +89,7 @@ fn a_gaussian_spot_on_a_thick_slab_heats_its_centre_as_on_a_half_space() {
     // the heat stays within 2 mm: fine cells there, coarse ones below
     for (n, growth, cells, dt) in [(12, 1.2f64, 4, 0.1), (24, 1.2f64.sqrt(), 8, 0.05)] {
         let mut cfg = config(vec![rubber(0.002, cells), rubber(0.008, cells)], n, dt, 5.0);
-        cfg.half_width = 0.012;
-        cfg.in_plane_growth = growth;
+        cfg.in_plane_edges = graded(0.012, n, growth);
         let mut e = LaserExperiment::new(cfg).unwrap();
         let frames = e.run();
         let err = (1..=5).map(|s| (frames[0][s] - 300.0 - exact(s as f64)).abs()).fold(0.0, f64::max);
@@ -111,8 +116,7 @@ fn a_uniform_disc_on_a_thick_slab_heats_its_centre_as_on_a_half_space() {
     let mut errors = vec![];
     for (n, growth, cells, dt) in [(12, 1.2f64, 4, 0.1), (24, 1.2f64.sqrt(), 8, 0.05), (48, 1.2f64.powf(0.25), 16, 0.025)] {
         let mut cfg = config(vec![rubber(0.002, cells), rubber(0.008, cells)], n, dt, 5.0);
-        cfg.half_width = 0.012;
-        cfg.in_plane_growth = growth;
+        cfg.in_plane_edges = graded(0.012, n, growth);
         cfg.laser = Laser { profile: LaserProfile::TopHat, radius: a, ..cfg.laser };
         let frames = LaserExperiment::new(cfg).unwrap().run();
         let err = (1..=5).map(|s| (frames[0][s] - 300.0 - exact(s as f64)).abs()).fold(0.0, f64::max);
