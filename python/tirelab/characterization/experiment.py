@@ -235,6 +235,16 @@ class Experiment:
                 self._measurements[name] = m
         return self._measurements
 
+    def refined(self, factor: int = 2) -> "Experiment":
+        """The same experiment on a grid `factor` times as fine in every
+        direction and in time (the growth rates their `factor`-th roots)."""
+        g = self.spec.grid
+        grid = g.model_copy(update={
+            "in_plane_cell": g.in_plane_cell / factor, "in_plane_growth": g.in_plane_growth ** (1 / factor),
+            "surface_cell_depth": g.surface_cell_depth / factor, "depth_growth": g.depth_growth ** (1 / factor),
+            "max_cell_depth": g.max_cell_depth / factor, "dt": g.dt / factor})
+        return Experiment(self.spec.model_copy(update={"grid": grid}), self.where, self.folder, self._measurements)
+
     def with_measurements(self, measurements: dict) -> "Experiment":
         """The same experiment seeing other measurements (by camera name)."""
         return Experiment(self.spec, self.where, self.folder, measurements)

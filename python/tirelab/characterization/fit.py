@@ -62,10 +62,10 @@ class Problem:
     """The residuals of an experiment's laminate against its measurements,
     as a function of z (the logs of the parameters over their base values)."""
 
-    def __init__(self, experiment: Experiment, base: list[Layer], parameters: list[Parameter],
+    def __init__(self, experiment: Experiment, tire: Tire, parameters: list[Parameter],
                  noise: dict[str, float], fixed: dict[Parameter, float] | None = None):
         self.experiment = experiment
-        self.base = base
+        self.base = experiment.laminate(tire)
         self.parameters = parameters
         self.noise = noise
         #: Held parameters, by their z.
@@ -120,6 +120,11 @@ class Fit:
     starts: list[dict] = field(default_factory=list)
     suggestions: list[dict] = field(default_factory=list)
     max_relative_uncertainty: float = 0.1
+    #: Per identified parameter: the shift (in its log) the grid's
+    #: discretization error gives the fit, estimated from a grid twice as fine.
+    grid_bias: dict[str, float] = field(default_factory=dict)
+    #: The weak directions checked on the refined grid, and their sensitivity's relative change there.
+    grid_checks: dict[str, float] = field(default_factory=dict)
 
     @property
     def z_quantile(self) -> float:
@@ -141,21 +146,27 @@ class Fit:
         return self.covariance / np.outer(d, d)
 
     def combinations(self) -> list[dict]:
-        """Per material with both properties in the first fit: the relative
+        """Per material with both properties listed: the relative
         uncertainty of its conductivity and heat capacity and of the
         combinations the data may determine instead, diffusivity k/(rho c)
-        and effusivity sqrt(k rho c) (from that fit's covariance)."""
+        and effusivity sqrt(k rho c) (all parameters free, at the fit)."""
         idx = {p: i for i, p in enumerate(self.full_parameters)}
         out = []
         for m in dict.fromkeys(p.material for p in self.full_parameters):
             k, c = Parameter(m, "conductivity"), Parameter(m, "heat_capacity")
             if k not in idx or c not in idx:
                 continue
-            C = self.full_covariance[np.ix_([idx[k], idx[c]], [idx[k], idx[c]])]
-            var = lambda a, b: float(np.array([a, b]) @ C @ np.array([a, b]))  # noqa: E731
-            out.append({"material": m, "conductivity": math.sqrt(C[0, 0]), "heat_capacity": math.sqrt(C[1, 1]),
-                        "diffusivity": math.sqrt(var(1.0, -1.0)), "effusivity": math.sqrt(var(0.5, 0.5)),
-                        "correlation": float(C[0, 1] / math.sqrt(C[0, 0] * C[1, 1]))})
+
+            def std(wk: float, wc: float) -> float:
+                a = np.zeros(len(idx))
+                a[idx[k]], a[idx[c]] = wk, wc
+                return math.sqrt(float(a @ self.full_covariance @ a))
+
+            sk, sc = std(1.0, 0.0), std(0.0, 1.0)
+            cov = self.full_covariance[idx[k], idx[c]]
+            out.append({"material": m, "conductivity": sk, "heat_capacity": sc,
+                        "diffusivity": std(1.0, -1.0), "effusivity": std(0.5, 0.5),
+                        "correlation": float(cov / (sk * sc)) if math.isfinite(sk * sc) and sk * sc > 0 else math.nan})
         return out
 
     def report(self) -> str:
@@ -169,7 +180,8 @@ class Fit:
         for p in self.parameters:
             lo, hi = self.interval(p.name)
             lines.append(f"  {p.name:<28} {self.values[p.name]:.4g} {p.unit}  [{lo:.4g}, {hi:.4g}]  "
-                         f"(+-{100 * self.std()[p.name]:.2g} %; base {self.base[p.name]:.4g})")
+                         f"(+-{100 * self.std()[p.name]:.2g} %, grid {100 * self.grid_bias.get(p.name, 0.0):+.2g} %; "
+                         f"base {self.base[p.name]:.4g})")
         if len(self.parameters) > 1:
             c = self.correlation()
             lines.append("correlation:")
@@ -205,22 +217,51 @@ def _fit_local(problem: Problem, z0: np.ndarray, bound: float):
                          method="trf", x_scale=1.0, xtol=1e-7, ftol=1e-9, gtol=1e-10, max_nfev=40)
 
 
-def _covariance(jac: np.ndarray) -> np.ndarray:
-    """(J^T J)^-1 by the SVD; a direction the data do not see gets an infinite variance."""
+def _covariance(jac: np.ndarray, spread: float) -> np.ndarray:
+    """(J^T J)^-1 by the SVD, a direction the data do not see given the variance `spread`^2 (`_split`)."""
+    if jac.shape[1] == 0:
+        return np.zeros((0, 0))
     _, s, vt = np.linalg.svd(jac, full_matrices=False)
-    with np.errstate(divide="ignore"):
-        inv = np.where(s > s.max() * 1e-12, 1.0 / s**2, np.inf) if s.size else s
-    return (vt.T * inv) @ vt if np.all(np.isfinite(inv)) else _pinv_with_inf(vt, inv)
+    return _split(s, vt, spread)
 
 
-def _pinv_with_inf(vt: np.ndarray, inv: np.ndarray) -> np.ndarray:
-    finite = np.where(np.isfinite(inv), inv, 0.0)
-    c = (vt.T * finite) @ vt
-    # a parameter that takes part in an unseen direction is undetermined
-    unseen = np.any(np.abs(vt[~np.isfinite(inv)]) > 1e-6, axis=0)
-    c[unseen, :] = c[:, unseen] = 0.0
-    c[unseen, unseen] = np.inf
-    return c
+def _split(s: np.ndarray, vt: np.ndarray, spread: float) -> np.ndarray:
+    """The covariance of z from the singular values and vectors of J: the
+    inverse over the directions seen, and along each direction not seen (a
+    zero singular value) the variance `spread`^2 of the bounds (the data say
+    nothing there: anything within them is as likely)."""
+    seen = s > (s.max() if s.size else 0.0) * 1e-12
+    inv = np.where(seen, 1.0 / np.where(seen, s, 1.0) ** 2, spread**2)
+    return (vt.T * inv) @ vt
+
+
+#: A direction of the parameters whose sensitivity changes by more than
+#: this share when the grid is refined is seen through the discretization,
+#: not the physics (a second-order error falls 4 times by refining twice).
+GRID_DEPENDENCE = 0.25
+
+
+def _grid_checked(jac: np.ndarray, fine: Problem, z: np.ndarray, limit: float, spread: float):
+    """The covariance of z (`_split`), with every weak direction (standard
+    deviation over a tenth of `limit`) checked on the refined grid of
+    `fine`: a direction whose sensitivity there differs by more than
+    GRID_DEPENDENCE is one the data do not determine. Returns the
+    covariance and, per checked direction, its sensitivity's change."""
+    if jac.shape[1] == 0:
+        return np.zeros((0, 0)), {}
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    weak = [k for k in range(len(s)) if s[k] > 0 and not s[k] * limit / 10 >= 1.0]
+    checks = {}
+    if weak:
+        r0 = fine.residuals(z)
+        for k in weak:
+            g = jac @ vt[k]
+            g_fine = (fine.residuals(z + JACOBIAN_STEP * vt[k]) - r0) / JACOBIAN_STEP
+            change = float(np.linalg.norm(g_fine - g) / max(float(np.linalg.norm(g)), 1e-300))
+            checks[" ".join(f"{v:+.2f}" for v in vt[k])] = change
+            if not change <= GRID_DEPENDENCE:
+                s[k] = 0.0
+    return _split(s, vt, spread), checks
 
 
 def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: int = 0,
@@ -251,19 +292,22 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
     runs = 0
 
     def problem_of(free: list[Parameter], z: dict[Parameter, float]) -> Problem:
-        p = Problem(experiment, base, free, noise, fixed={q: z.get(q, 0.0) for q in params if q not in free})
+        p = Problem(experiment, tire, free, noise, fixed={q: z.get(q, 0.0) for q in params if q not in free})
         p.runs = runs
         return p
 
     z: dict[Parameter, float] = {}
     screen = problem_of(params, z)
-    std0 = np.sqrt(np.diag(_covariance(screen.jacobian(np.zeros(len(params))))))
+    std0 = np.sqrt(np.diag(_covariance(screen.jacobian(np.zeros(len(params))), bound)))
     runs = screen.runs
     free = [p for p, s in zip(params, std0) if s <= 3 * limit]
-    sols = []
+    refined = experiment.refined()
+    sols: list = []
+    estimated = False
+    checks: dict[str, float] = {}
     while free:
-        problem = problem_of(free, {})
-        z0s = [np.zeros(len(free))]
+        problem = problem_of(free, z)
+        z0s = [np.array([z.get(p, 0.0) for p in free])]
         n_starts = spec.starts if starts is None else starts
         if n_starts > 1 and not sols:
             from scipy.stats import qmc
@@ -272,34 +316,57 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
                                   [-0.8 * bound] * len(free), [0.8 * bound] * len(free)))
         tried = [_fit_local(problem, z0, bound) for z0 in z0s]
         best = min(tried, key=lambda r: r.cost)
-        if not sols:
-            sols = tried
-        z = dict(zip(free, best.x))
+        sols = sols or tried
+        if not estimated:
+            # the noise of each camera not given: from the fit's residuals (the record's own
+            # estimate takes the signal's curvature for noise where frames are sparse)
+            estimated = True
+            fresh = _noise(problem, best.x, {n: experiment.spec.cameras[n].noise for n in measured})
+            if any(abs(fresh[n] / noise[n] - 1) > 0.05 for n in measured):
+                noise.update(fresh)
+                problem = problem_of(free, z)
+                best = _fit_local(problem, best.x, bound)
+        z.update(zip(free, best.x))
         jac = problem.jacobian(best.x)
         runs = problem.runs
         chi2 = 2.0 * best.cost / max(jac.shape[0] - len(free), 1)
-        cov = _covariance(jac) * max(1.0, chi2)
+        fine = Problem(refined, tire, free, noise, fixed=problem.fixed)
+        cov, checks = _grid_checked(jac, fine, best.x, limit, bound)
+        cov *= max(1.0, chi2)
+        runs += fine.runs * 16  # a refined run costs about 16 of the grid's
         std = np.sqrt(np.diag(cov))
         out = [p for p, s in zip(free, std) if not s <= limit]
         if not out:
             break
         free = [p for p in free if p not in out]
     if not free:
-        cov, chi2 = np.zeros((0, 0)), 1.0
+        cov, chi2, jac = np.zeros((0, 0)), 1.0, np.zeros((0, 0))
     held = [p for p in params if p not in free]
     final = problem_of(free, z)
     zf = np.array([z[p] for p in free])
     fitted = final.predict(zf)
+    # the grid's error, estimated from a grid twice as fine (second order:
+    # 4/3 of the difference), and the shift it gives the fit
+    bias = np.zeros(len(free))
+    if free:
+        fine = Problem(refined, tire, free, noise, fixed=final.fixed)
+        error = 4.0 / 3.0 * (fine.residuals(zf) - final.residuals(zf, fitted))
+        bias = np.linalg.lstsq(jac, error, rcond=None)[0]
+        runs += 16
     whole = problem_of(params, z)
-    full_cov = _covariance(whole.jacobian(np.array([z.get(p, 0.0) for p in params]))) * max(1.0, chi2)
-    runs = whole.runs + 1
+    zw = np.array([z.get(p, 0.0) for p in params])
+    fine = Problem(refined, tire, params, noise)
+    full_cov, full_checks = _grid_checked(whole.jacobian(zw), fine, zw, limit, bound)
+    full_cov *= max(1.0, chi2)
+    runs = whole.runs + 1 + 16 * fine.runs
     rms = {n: float(np.sqrt(np.mean((fitted[n] - m.values) ** 2))) for n, m in measured.items()}
     base_values = {p.name: _base_value(base, p) for p in params}
     result = Fit(experiment=experiment, tire=tire, parameters=free, base=base_values,
                  values={p.name: base_values[p.name] * math.exp(z[p]) for p in free},
                  covariance=cov, noise=noise, level=spec.level, held=held,
                  full_parameters=params, full_covariance=full_cov, fitted=fitted, rms=rms, runs=runs,
-                 max_relative_uncertainty=limit)
+                 max_relative_uncertainty=limit, grid_bias={p.name: float(b) for p, b in zip(free, bias)},
+                 grid_checks=full_checks)
     ranked = sorted(sols, key=lambda r: r.cost)
     result.starts = [{"start": i, "cost": float(r.cost),
                       "distinct": bool(np.max(np.abs(r.x - ranked[0].x)) > 0.01 and r.cost > ranked[0].cost * (1 + 1e-6))}
@@ -308,6 +375,21 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
         result.suggestions = suggestions(experiment, base, params, noise, limit, held)
         result.runs += sum(len(params) + 1 for _ in result.suggestions)
     return result
+
+
+def _noise(problem: Problem, z: np.ndarray, given: dict) -> dict[str, float]:
+    """Each camera's noise: given, or the rms of its residuals, with the
+    degrees of freedom the fit used shared by readings."""
+    pred = problem.predict(z)
+    total = sum(v.size for v in problem.measured.values())
+    out = {}
+    for n, meas in problem.measured.items():
+        if given[n] is not None:
+            out[n] = given[n]
+            continue
+        dof = meas.size * (1.0 - len(z) / total)
+        out[n] = max(float(math.sqrt(np.sum((pred[n] - meas) ** 2) / dof)), 1e-6)
+    return out
 
 
 def record_noise(values: np.ndarray) -> float:
@@ -375,7 +457,7 @@ def suggestions(experiment: Experiment, base: list[Layer], params: list[Paramete
         r0 = run(z0)
         jac = np.column_stack([(run(z0 + JACOBIAN_STEP * np.eye(len(params))[i]) - r0) / JACOBIAN_STEP
                                for i in range(len(params))])
-        std = np.sqrt(np.diag(_covariance(jac)))
+        std = np.sqrt(np.diag(_covariance(jac, math.log(spec.fit.bounds))))
         out.append({"change": what,
                     "identified": [p.name for p, s in zip(params, std) if p in held and s <= limit],
                     "std": {p.name: float(s) for p, s in zip(params, std)}})
