@@ -161,25 +161,34 @@ def at_temperature(table, si_unit: str, temperature: float) -> float:
 def laminate(tire: Tire, temperature: float, grid: GridSpec) -> list[Layer]:
     """The tire's six layers under the spot, tread surface first, with
     their materials' properties at `temperature` (K), cut into the cells of
-    `grid` (a Layer per run of equal cells: at most `max_cell_depth`, from
-    `surface_cell_depth` at the surface growing by `depth_growth`)."""
+    `grid` (`graded`)."""
     spec = tire.spec
-    out: list[Layer] = []
-    size = grid.surface_cell_depth
+    layers = []
     for name, layer in spec.layers.items():
         m = spec.materials[layer.material]
         k = at_temperature(m.conductivity, "W/(m*K)", temperature)
         c = at_temperature(m.specific_heat, "J/(kg*K)", temperature)
-        ratio = tuple(float(r) for r in layer.conductivity_ratio)
+        layers.append(Layer(name, layer.material, layer.thickness, 1, k, m.density * c,
+                            tuple(float(r) for r in layer.conductivity_ratio)))
+    return graded(layers, grid)
+
+
+def graded(layers: list[Layer], grid: GridSpec) -> list[Layer]:
+    """The layers cut into cells: `surface_cell_depth` thin at the tread
+    surface, each the one before times `depth_growth`, at most
+    `max_cell_depth` (a Layer per run of equal cells)."""
+    out: list[Layer] = []
+    size = grid.surface_cell_depth
+    for layer in layers:
         left = layer.thickness
         while left > 1e-12:
             if size >= grid.max_cell_depth or size * grid.depth_growth >= left:
                 # the rest in equal cells no thicker than the size reached
                 n = max(1, math.ceil(left / min(size, grid.max_cell_depth) - 1e-9))
-                out.append(Layer(name, layer.material, left, n, k, m.density * c, ratio))
+                out.append(replace(layer, thickness=left, cells=n))
                 size = min(size * grid.depth_growth ** n, grid.max_cell_depth)
                 break
-            out.append(Layer(name, layer.material, size, 1, k, m.density * c, ratio))
+            out.append(replace(layer, thickness=size, cells=1))
             left -= size
             size = min(size * grid.depth_growth, grid.max_cell_depth)
     return out
