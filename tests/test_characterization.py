@@ -168,14 +168,18 @@ def test_the_intervals_cover_the_truth_at_their_nominal_rate(tmp_path):
     e = synthetic(tmp_path, truth)
     clean = synthesize(e, TIRE, {"tread": points(TIMES, PIXELS)}, {"tread": 0.0}, truth, write=False)["tread"]
     covered = {"tread.conductivity": 0, "tread.heat_capacity": 0}
+    widened = dict(covered)
     rng = np.random.default_rng(7)
     for _ in range(50):
         noisy = type(clean)(clean.file, clean.times, clean.pixels, clean.values + rng.normal(0, 0.3, clean.values.shape))
         r = fit(e.with_measurements({"tread": noisy}), TIRE, suggest=False)
         for name in covered:
+            # the data are of this grid: the statistical interval alone is what is checked
+            miss = abs(math.log(r.values[name] / (r.base[name] * truth[tuple(name.split("."))])))
+            covered[name] += miss < r.z_quantile * r.std()[name]
             lo, hi = r.interval(name)
-            covered[name] += lo < r.base[name] * truth[tuple(name.split("."))] < hi
-    print("coverage of the 95 % intervals over 50 draws:", covered)
+            widened[name] += lo < r.base[name] * truth[tuple(name.split("."))] < hi
+    print("coverage of the 95 % intervals over 50 draws:", covered, "; with the grid's bias:", widened)
     assert all(c >= 44 for c in covered.values()), covered
 
 

@@ -137,8 +137,9 @@ class Fit:
         return {p.name: float(math.sqrt(self.covariance[i, i])) for i, p in enumerate(self.parameters)}
 
     def interval(self, name: str) -> tuple[float, float]:
-        """The confidence interval of a parameter at `level` (symmetric in the log)."""
-        s = self.std()[name] * self.z_quantile
+        """The confidence interval of a parameter at `level`, symmetric in
+        the log, widened by the grid's bias estimate (`grid_bias`)."""
+        s = self.std()[name] * self.z_quantile + abs(self.grid_bias.get(name, 0.0))
         return self.values[name] * math.exp(-s), self.values[name] * math.exp(s)
 
     def correlation(self) -> np.ndarray:
@@ -241,7 +242,8 @@ def _split(s: np.ndarray, vt: np.ndarray, spread: float) -> np.ndarray:
 GRID_DEPENDENCE = 0.25
 
 
-def _grid_checked(jac: np.ndarray, fine: Problem, z: np.ndarray, limit: float, spread: float):
+def _grid_checked(jac: np.ndarray, fine: Problem, z: np.ndarray, limit: float, spread: float,
+                  r0: np.ndarray | None = None):
     """The covariance of z (`_split`), with every weak direction (standard
     deviation over a tenth of `limit`) checked on the refined grid of
     `fine`: a direction whose sensitivity there differs by more than
@@ -253,7 +255,7 @@ def _grid_checked(jac: np.ndarray, fine: Problem, z: np.ndarray, limit: float, s
     weak = [k for k in range(len(s)) if s[k] > 0 and not s[k] * limit / 10 >= 1.0]
     checks = {}
     if weak:
-        r0 = fine.residuals(z)
+        r0 = fine.residuals(z) if r0 is None else r0
         for k in weak:
             g = jac @ vt[k]
             g_fine = (fine.residuals(z + JACOBIAN_STEP * vt[k]) - r0) / JACOBIAN_STEP
@@ -330,29 +332,25 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
         jac = problem.jacobian(best.x)
         runs = problem.runs
         chi2 = 2.0 * best.cost / max(jac.shape[0] - len(free), 1)
+        # the grid's error, estimated from a grid twice as fine (second order: 4/3 of the
+        # difference), and the shift it gives the fit: the model error the intervals add
         fine = Problem(refined, tire, free, noise, fixed=problem.fixed)
-        cov, checks = _grid_checked(jac, fine, best.x, limit, bound)
+        r_fine = fine.residuals(best.x)
+        bias = np.linalg.lstsq(jac, 4.0 / 3.0 * (r_fine - best.fun), rcond=None)[0]
+        cov, checks = _grid_checked(jac, fine, best.x, limit, bound, r_fine)
         cov *= max(1.0, chi2)
         runs += fine.runs * 16  # a refined run costs about 16 of the grid's
-        std = np.sqrt(np.diag(cov))
-        out = [p for p, s in zip(free, std) if not s <= limit]
+        total = np.sqrt(np.diag(cov) + bias**2)
+        out = [p for p, u in zip(free, total) if not u <= limit]
         if not out:
             break
         free = [p for p in free if p not in out]
     if not free:
-        cov, chi2, jac = np.zeros((0, 0)), 1.0, np.zeros((0, 0))
+        cov, chi2, jac, bias = np.zeros((0, 0)), 1.0, np.zeros((0, 0)), np.zeros(0)
     held = [p for p in params if p not in free]
     final = problem_of(free, z)
     zf = np.array([z[p] for p in free])
     fitted = final.predict(zf)
-    # the grid's error, estimated from a grid twice as fine (second order:
-    # 4/3 of the difference), and the shift it gives the fit
-    bias = np.zeros(len(free))
-    if free:
-        fine = Problem(refined, tire, free, noise, fixed=final.fixed)
-        error = 4.0 / 3.0 * (fine.residuals(zf) - final.residuals(zf, fitted))
-        bias = np.linalg.lstsq(jac, error, rcond=None)[0]
-        runs += 16
     whole = problem_of(params, z)
     zw = np.array([z.get(p, 0.0) for p in params])
     fine = Problem(refined, tire, params, noise)
