@@ -266,3 +266,26 @@ def test_characterize_on_the_command_line(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 2 and run.stderr.count("\n") == 1 and "laser.power" in run.stderr
     assert "Traceback" not in run.stderr and not (tmp_path / "again.yaml").exists()
+
+
+def test_the_fits_uncertainty_is_carried_to_a_thermal_run(tmp_path):
+    """A tire characterized with a loose tread (an interval inflated 20 times
+    by hand): the drawn tires' peak tread temperatures spread, the nominal
+    within the spread, a wider covariance a wider spread."""
+    from tirelab.characterization.output import propagate
+
+    from helpers import constant_telemetry
+
+    r = fit(synthetic(tmp_path, {TREAD[0]: 1.15, TREAD[1]: 0.9}), TIRE, suggest=False)
+    doc = fitted_tire(r, tmp_path / "fitted.yaml")
+    run = constant_telemetry(20.0, Fz=1500.0, vx=30.0, slip_ratio=0.03, slip_angle=0.05)
+    spreads = []
+    for inflate in (20.0, 40.0):
+        doc["characterization"]["log_covariance"] = (np.asarray(r.covariance) * inflate**2).tolist()
+        path = tmp_path / f"loose_{inflate:g}.yaml"
+        path.write_text(yaml.safe_dump(doc))
+        s = propagate(Tire.load(path), run, samples=8, seed=3)
+        peak = s["T_tread_surface peak[degC]"]
+        assert peak["q05"] <= peak["nominal"] <= peak["q95"] and peak["std"] > 0
+        spreads.append(peak["std"])
+    assert 1.4 < spreads[1] / spreads[0] < 2.8, spreads

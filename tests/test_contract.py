@@ -182,6 +182,10 @@ def built_configs():
     from tirelab.vehicle import maneuvers, rides
 
     yield "BikeConfig", rides._config(mb.bike, mb, maneuvers.straight(length="10 m"), rides._gains(mb.bike, None), 298.0, 308.0, 0.01)
+    from tirelab.characterization import Experiment
+
+    shipped = Experiment.load(Path(tirelab.__file__).parent / "data" / "experiments" / "laser_rear_180.yaml")
+    yield "ExperimentConfig", shipped.config(shipped.laminate(rear), {"tread": (np.array([0.0, 1.0]), np.zeros((1, 2)))})
 
 
 def test_what_the_builders_send_fits_the_core_and_is_accepted():
@@ -202,6 +206,8 @@ def test_what_the_builders_send_fits_the_core_and_is_accepted():
             front, rear = (tirelab.coupled._component_configs(e, "mf", True, True, 2, 0.1, 298.0, 1e-3)
                            for e in ("front_120_70_ZR17", "rear_180_55_ZR17"))
             _core.BikeStepper(model.to_json(), front[1], front[2], rear[1], rear[2], 0.0)
+        elif root == "ExperimentConfig":
+            assert _core.laser_experiment(model.to_json())[0].shape == (2, 1)
     assert seen == set(ROOTS)
 
 
