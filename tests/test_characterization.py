@@ -218,6 +218,18 @@ def test_a_wide_uniform_spot_seen_at_its_centre_gives_the_effusivity_only(tmp_pa
     assert c["effusivity"] < 0.01 < 0.5 < c["diffusivity"], c
     assert "cannot separate tread's conductivity and heat capacity" in r.report()
     assert "it determines their effusivity" in r.report()
+    # fitted as the effusivity: the truth (the base tire's) within its interval
+    assert [p.name for p in r.parameters] == ["tread.effusivity"]
+    lo, hi = r.interval("tread.effusivity")
+    assert lo < r.base["tread.effusivity"] < hi and hi / lo < 1.05  # +-1.6 %: the grid's bias on this coarse test
+    assert "not separated: tread.conductivity, fitted through tread.effusivity" in r.report()
+    doc = fitted_tire(r, tmp_path / "fitted.yaml")
+    (tmp_path / "fitted.yaml").write_text(yaml.safe_dump(doc))
+    fitted = Tire.load(tmp_path / "fitted.yaml")
+    k_ratio = fitted.spec.materials["tread"].conductivity.points[0][1] / TIRE.spec.materials["tread"].conductivity.points[0][1]
+    c_ratio = (fitted.spec.materials["tread"].specific_heat.points[0][1]
+               / TIRE.spec.materials["tread"].specific_heat.points[0][1])
+    assert math.isclose(k_ratio, c_ratio, rel_tol=1e-12)  # scaled alike: the diffusivity kept
 
 
 def test_multi_start_finds_the_same_minimum(tmp_path):

@@ -438,7 +438,8 @@ class CharacterizationSpec(Spec):
     source: Source
     temperature: Temperature
     level: float = Field(gt=0, lt=1)
-    #: `material.property`, property conductivity or heat_capacity.
+    #: `material.property`: conductivity, heat_capacity, or where a test could not
+    #: separate them, effusivity (both scaled alike) or diffusivity (k up as rho c down).
     parameters: list[str]
     values: list[Annotated[float, Field(gt=0)]]
     log_covariance: list[list[float]]
@@ -456,8 +457,9 @@ class CharacterizationSpec(Spec):
         if not np.allclose(c, c.T, rtol=1e-9, atol=0) or (n and np.linalg.eigvalsh(c).min() < -1e-12 * max(1e-300, np.abs(c).max())):
             raise ValueError("log_covariance must be symmetric and positive semi-definite")
         for name in self.parameters:
-            if name.partition(".")[2] not in ("conductivity", "heat_capacity"):
-                raise ValueError(f"parameter '{name}': expected material.conductivity or material.heat_capacity")
+            if name.partition(".")[2] not in ("conductivity", "heat_capacity", "effusivity", "diffusivity"):
+                raise ValueError(f"parameter '{name}': expected material.conductivity, .heat_capacity, .effusivity "
+                                 "or .diffusivity")
         return self
 
 

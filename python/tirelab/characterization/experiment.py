@@ -22,7 +22,23 @@ from ..tire import Tire
 #: The properties a fit can identify, per material: the conductivity through
 #: the layer, W/(m K), and the volumetric heat capacity rho c, J/(m^3 K).
 PROPERTIES = ("conductivity", "heat_capacity")
-UNITS = {"conductivity": "W/(m*K)", "heat_capacity": "J/(m^3*K)"}
+#: What a test may determine when it cannot separate them: the effusivity
+#: sqrt(k rho c) (both scaled alike) and the diffusivity k / (rho c) (k up
+#: as rho c down), as the exponents of the factors on k and rho c.
+COMBINATIONS = {"effusivity": (1.0, 1.0), "diffusivity": (0.5, -0.5)}
+EXPONENTS = {"conductivity": (1.0, 0.0), "heat_capacity": (0.0, 1.0), **COMBINATIONS}
+UNITS = {"conductivity": "W/(m*K)", "heat_capacity": "J/(m^3*K)", "effusivity": "W*s^0.5/(m^2*K)",
+         "diffusivity": "m^2/s"}
+
+
+def factors_of(logs: dict[tuple[str, str], float]) -> dict[tuple[str, str], float]:
+    """The factors on each (material, conductivity or heat_capacity) of
+    parameters given as (material, property) -> ln(value / base value)."""
+    total: dict[tuple[str, str], float] = {}
+    for (material, prop), z in logs.items():
+        for name, w in zip(PROPERTIES, EXPONENTS[prop]):
+            total[(material, name)] = total.get((material, name), 0.0) + w * z
+    return {key: math.exp(z) for key, z in total.items()}
 
 Power = Annotated[float, si_field("W"), Field(gt=0)]
 Time = Annotated[float, si_field("s"), Field(ge=0)]
@@ -244,9 +260,10 @@ class Experiment:
                 self._measurements[name] = m
         return self._measurements
 
-    def refined(self, factor: int = 2) -> "Experiment":
+    def refined(self, factor: float = 2) -> "Experiment":
         """The same experiment on a grid `factor` times as fine in every
-        direction and in time (the growth rates their `factor`-th roots)."""
+        direction and in time (the growth rates their `factor`-th roots; a
+        factor under 1 coarsens)."""
         g = self.spec.grid
         grid = g.model_copy(update={
             "in_plane_cell": g.in_plane_cell / factor, "in_plane_growth": g.in_plane_growth ** (1 / factor),

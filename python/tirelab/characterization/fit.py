@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..tire import Tire
-from .experiment import PROPERTIES, UNITS, Experiment, Layer, scaled
+from .experiment import COMBINATIONS, PROPERTIES, UNITS, Experiment, Layer, factors_of, scaled
 
 #: Relative step of the forward-difference Jacobian (in z): the model is
 #: smooth and deterministic (the step sizes do not depend on the
@@ -63,23 +63,26 @@ class Problem:
     as a function of z (the logs of the parameters over their base values)."""
 
     def __init__(self, experiment: Experiment, tire: Tire, parameters: list[Parameter],
-                 noise: dict[str, float], fixed: dict[Parameter, float] | None = None):
+                 noise: dict[str, float], fixed: dict[Parameter, float] | None = None,
+                 cost: list[float] | None = None, weight: float = 1.0):
         self.experiment = experiment
+        #: A shared tally of forward runs, each counted as `weight` runs of the experiment's grid.
+        self.cost = [0.0] if cost is None else cost
+        self.weight = weight
         self.base = experiment.laminate(tire)
         self.parameters = parameters
         self.noise = noise
         #: Held parameters, by their z.
         self.fixed = fixed or {}
         self.measured = {n: m.values for n, m in experiment.measurements.items()}
-        self.runs = 0
 
     def layers(self, z: np.ndarray) -> list[Layer]:
-        factors = {(p.material, p.property): math.exp(v) for p, v in zip(self.parameters, z)}
-        factors.update({(p.material, p.property): math.exp(v) for p, v in self.fixed.items()})
-        return scaled(self.base, factors)
+        logs = {(p.material, p.property): float(v) for p, v in zip(self.parameters, z)}
+        logs.update({(p.material, p.property): v for p, v in self.fixed.items()})
+        return scaled(self.base, factors_of(logs))
 
     def predict(self, z: np.ndarray) -> dict[str, np.ndarray]:
-        self.runs += 1
+        self.cost[0] += self.weight
         return self.experiment.run(self.layers(z))
 
     def residuals(self, z: np.ndarray, predicted: dict[str, np.ndarray] | None = None) -> np.ndarray:
@@ -188,8 +191,14 @@ class Fit:
             lines.append("correlation:")
             for i, p in enumerate(self.parameters):
                 lines.append(f"  {p.name:<28} " + " ".join(f"{c[i, j]:+.2f}" for j in range(len(self.parameters))))
+        combined = {p.material: p.property for p in self.parameters if p.property in COMBINATIONS}
         for p in self.held:
-            lines.append(f"not identified, held at the base tire's value: {p.name} ({self.base[p.name]:.4g} {p.unit})")
+            if p.material in combined:
+                kept = "diffusivity" if combined[p.material] == "effusivity" else "effusivity"
+                lines.append(f"not separated: {p.name}, fitted through {p.material}.{combined[p.material]} "
+                             f"(its {kept} the base tire's)")
+            else:
+                lines.append(f"not identified, held at the base tire's value: {p.name} ({self.base[p.name]:.4g} {p.unit})")
         limit = self.max_relative_uncertainty
         for c in self.combinations():
             k_ok, c_ok = c["conductivity"] <= limit, c["heat_capacity"] <= limit
@@ -291,78 +300,103 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
     limit = spec.max_relative_uncertainty
     measured = experiment.measurements
     noise = {n: experiment.spec.cameras[n].noise or record_noise(m.values) for n, m in measured.items()}
-    runs = 0
+    cost = [0.0]
+    listed = list(params)
 
-    def problem_of(free: list[Parameter], z: dict[Parameter, float]) -> Problem:
-        p = Problem(experiment, tire, free, noise, fixed={q: z.get(q, 0.0) for q in params if q not in free})
-        p.runs = runs
-        return p
+    def problem_of(free: list[Parameter], z: dict[Parameter, float], grid: Experiment = experiment,
+                   weight: float = 1.0) -> Problem:
+        return Problem(grid, tire, free, noise, fixed={q: z.get(q, 0.0) for q in listed if q not in free}, cost=cost,
+                       weight=weight)
 
     z: dict[Parameter, float] = {}
     screen = problem_of(params, z)
     std0 = np.sqrt(np.diag(_covariance(screen.jacobian(np.zeros(len(params))), bound)))
-    runs = screen.runs
     free = [p for p, s in zip(params, std0) if s <= 3 * limit]
-    refined = experiment.refined()
+    refined, coarse = experiment.refined(), experiment.refined(0.5)
     sols: list = []
     estimated = False
     checks: dict[str, float] = {}
-    while free:
-        problem = problem_of(free, z)
-        z0s = [np.array([z.get(p, 0.0) for p in free])]
-        n_starts = spec.starts if starts is None else starts
-        if n_starts > 1 and not sols:
-            from scipy.stats import qmc
+    cov, chi2, jac, bias = np.zeros((0, 0)), 1.0, np.zeros((0, 0)), np.zeros(0)
+    for attempt in range(2):
+        while free:
+            problem = problem_of(free, z)
+            z0s = [np.array([z.get(p, 0.0) for p in free])]
+            n_starts = spec.starts if starts is None else starts
+            if n_starts > 1 and not sols:
+                from scipy.stats import qmc
 
-            z0s += list(qmc.scale(qmc.LatinHypercube(d=len(free), seed=seed).random(n_starts - 1),
-                                  [-0.8 * bound] * len(free), [0.8 * bound] * len(free)))
-        tried = [_fit_local(problem, z0, bound) for z0 in z0s]
-        best = min(tried, key=lambda r: r.cost)
-        sols = sols or tried
-        if not estimated:
-            # the noise of each camera not given: from the fit's residuals (the record's own
-            # estimate takes the signal's curvature for noise where frames are sparse)
-            estimated = True
-            fresh = _noise(problem, best.x, {n: experiment.spec.cameras[n].noise for n in measured})
-            if any(abs(fresh[n] / noise[n] - 1) > 0.05 for n in measured):
-                noise.update(fresh)
-                problem = problem_of(free, z)
-                best = _fit_local(problem, best.x, bound)
-        z.update(zip(free, best.x))
-        jac = problem.jacobian(best.x)
-        runs = problem.runs
-        chi2 = 2.0 * best.cost / max(jac.shape[0] - len(free), 1)
-        # the grid's error, estimated from a grid twice as fine (second order: 4/3 of the
-        # difference), and the shift it gives the fit: the model error the intervals add
-        fine = Problem(refined, tire, free, noise, fixed=problem.fixed)
-        r_fine = fine.residuals(best.x)
-        bias = np.linalg.lstsq(jac, 4.0 / 3.0 * (r_fine - best.fun), rcond=None)[0]
-        cov, checks = _grid_checked(jac, fine, best.x, limit, bound, r_fine)
-        cov *= max(1.0, chi2)
-        runs += fine.runs * 16  # a refined run costs about 16 of the grid's
-        total = np.sqrt(np.diag(cov) + bias**2)
-        out = [p for p, u in zip(free, total) if not u <= limit]
-        if not out:
+                z0s += list(qmc.scale(qmc.LatinHypercube(d=len(free), seed=seed).random(n_starts - 1),
+                                      [-0.8 * bound] * len(free), [0.8 * bound] * len(free)))
+            if not sols:
+                # the first fit, and the other starts, on a grid twice as coarse (a sixteenth of the
+                # cost): the fit on the grid then starts from their best
+                rough = problem_of(free, z, coarse, 1 / 16)
+                sols = [_fit_local(rough, z0, bound) for z0 in z0s]
+                z0s = [min(sols, key=lambda r: r.cost).x]
+            tried = [_fit_local(problem, z0, bound) for z0 in z0s]
+            best = min(tried, key=lambda r: r.cost)
+            if not estimated:
+                # the noise of each camera not given: from the fit's residuals (the record's own
+                # estimate takes the signal's curvature for noise where frames are sparse)
+                estimated = True
+                fresh = _noise(problem, best.x, {n: experiment.spec.cameras[n].noise for n in measured})
+                if any(abs(fresh[n] / noise[n] - 1) > 0.05 for n in measured):
+                    noise.update(fresh)
+                    problem = problem_of(free, z)
+                    best = _fit_local(problem, best.x, bound)
+            z.update(zip(free, best.x))
+            jac = problem.jacobian(best.x)
+            chi2 = 2.0 * best.cost / max(jac.shape[0] - len(free), 1)
+            # the grid's error, estimated from a grid twice as fine (second order: 4/3 of the
+            # difference), and the shift it gives the fit: the model error the intervals add
+            fine = problem_of(free, z, refined, 16)  # a refined run costs about 16 of the grid's
+            r_fine = fine.residuals(best.x)
+            bias = np.linalg.lstsq(jac, 4.0 / 3.0 * (r_fine - best.fun), rcond=None)[0]
+            cov = _covariance(jac, bound) * max(1.0, chi2)
+            out = [p for p, u in zip(free, np.sqrt(np.diag(cov) + bias**2)) if not u <= limit]
+            if not out:
+                # what is left, with its weak directions checked on the refined grid
+                cov, checks = _grid_checked(jac, fine, best.x, limit, bound, r_fine)
+                cov *= max(1.0, chi2)
+                out = [p for p, u in zip(free, np.sqrt(np.diag(cov) + bias**2)) if not u <= limit]
+            if not out:
+                break
+            free = [p for p in free if p not in out]
+            for p in out:  # held at the base tire's value
+                z.pop(p, None)
+        # every listed parameter at the solution, for the report's combinations
+        if free == params:
+            full_cov, full_checks = cov, checks
             break
-        free = [p for p in free if p not in out]
+        whole = problem_of(params, z)
+        zw = np.array([z.get(p, 0.0) for p in params])
+        jac_all = whole.jacobian(zw)
+        both_held = [m for m in dict.fromkeys(p.material for p in params)
+                     if {Parameter(m, q) for q in PROPERTIES} <= set(params) - set(free)]
+        if both_held:  # what the report and the combinations rest on: checked on the refined grid
+            full_cov, full_checks = _grid_checked(jac_all, problem_of(params, z, refined, 16), zw, limit, bound)
+        else:
+            full_cov, full_checks = _covariance(jac_all, bound), {}
+        full_cov *= max(1.0, chi2)
+        # a material whose conductivity and heat capacity are both held: the
+        # combination the test determines, fitted as one parameter
+        combos = [Parameter(m, c) for m, c in _determined_combinations(params, free, full_cov, limit)]
+        if attempt or not combos:
+            break
+        listed += combos
+        free += combos
     if not free:
         cov, chi2, jac, bias = np.zeros((0, 0)), 1.0, np.zeros((0, 0)), np.zeros(0)
     held = [p for p in params if p not in free]
     final = problem_of(free, z)
     zf = np.array([z[p] for p in free])
     fitted = final.predict(zf)
-    whole = problem_of(params, z)
-    zw = np.array([z.get(p, 0.0) for p in params])
-    fine = Problem(refined, tire, params, noise)
-    full_cov, full_checks = _grid_checked(whole.jacobian(zw), fine, zw, limit, bound)
-    full_cov *= max(1.0, chi2)
-    runs = whole.runs + 1 + 16 * fine.runs
     rms = {n: float(np.sqrt(np.mean((fitted[n] - m.values) ** 2))) for n, m in measured.items()}
-    base_values = {p.name: _base_value(base, p) for p in params}
+    base_values = {p.name: _base_value(base, p) for p in listed}
     result = Fit(experiment=experiment, tire=tire, parameters=free, base=base_values,
                  values={p.name: base_values[p.name] * math.exp(z[p]) for p in free},
                  covariance=cov, noise=noise, level=spec.level, held=held,
-                 full_parameters=params, full_covariance=full_cov, fitted=fitted, rms=rms, runs=runs,
+                 full_parameters=params, full_covariance=full_cov, fitted=fitted, rms=rms, runs=round(cost[0]),
                  max_relative_uncertainty=limit, grid_bias={p.name: float(b) for p, b in zip(free, bias)},
                  grid_checks=full_checks)
     ranked = sorted(sols, key=lambda r: r.cost)
@@ -373,6 +407,30 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
         result.suggestions = suggestions(experiment, base, params, noise, limit, held)
         result.runs += sum(len(params) + 1 for _ in result.suggestions)
     return result
+
+
+def _determined_combinations(params: list[Parameter], free: list[Parameter], cov: np.ndarray,
+                             limit: float) -> list[tuple[str, str]]:
+    """(material, combination) for each material with both properties listed
+    and held whose effusivity or diffusivity `cov` (of `params`) determines
+    within `limit` (the better determined of the two)."""
+    idx = {p: i for i, p in enumerate(params)}
+    out = []
+    for m in dict.fromkeys(p.material for p in params):
+        k, c = Parameter(m, "conductivity"), Parameter(m, "heat_capacity")
+        if k not in idx or c not in idx or k in free or c in free:
+            continue
+        stds = {}
+        for name in COMBINATIONS:
+            # the log of the combination: wk z_k + wc z_c over the norm the exponents give it
+            # ln e = (z_k + z_c) / 2, ln a = z_k - z_c
+            a = np.zeros(len(params))
+            a[idx[k]], a[idx[c]] = (0.5, 0.5) if name == "effusivity" else (1.0, -1.0)
+            stds[name] = math.sqrt(float(a @ cov @ a))
+        best = min(stds, key=stds.get)
+        if stds[best] <= limit:
+            out.append((m, best))
+    return out
 
 
 def _noise(problem: Problem, z: np.ndarray, given: dict) -> dict[str, float]:
@@ -403,7 +461,9 @@ def record_noise(values: np.ndarray) -> float:
 
 
 def _base_value(layers: list[Layer], p: Parameter) -> float:
-    return next(getattr(l, p.property) for l in layers if l.material == p.material)
+    layer = next(l for l in layers if l.material == p.material)
+    k, c = layer.conductivity, layer.heat_capacity
+    return {"conductivity": k, "heat_capacity": c, "effusivity": math.sqrt(k * c), "diffusivity": k / c}[p.property]
 
 
 #: The changes of the experiment the identifiability report tries: (what, the change).

@@ -15,6 +15,7 @@ import yaml
 from .. import __version__
 from ..files import written_whole
 from ..tire import Tire
+from .experiment import COMBINATIONS, factors_of
 from .fit import Fit
 
 #: The tables a property scales: heat capacity rho c through the specific heat (the density is kept).
@@ -51,7 +52,8 @@ def fitted_tire(fit: Fit, out: Path, measurement_names: list[str] | None = None)
     t_c = e.spec.temperature - 273.15
     pct = round(100 * fit.level)
     files = measurement_names or [Path(m.file).name for m in e.measurements.values()]
-    factors = {(p.material, p.property): fit.values[p.name] / fit.base[p.name] for p in fit.parameters}
+    factors = factors_of({(p.material, p.property): math.log(fit.values[p.name] / fit.base[p.name])
+                          for p in fit.parameters})
     materials = scaled_tables(tire, factors)
     for material, tables in materials.items():
         found = []
@@ -60,7 +62,8 @@ def fitted_tire(fit: Fit, out: Path, measurement_names: list[str] | None = None)
                 lo, hi = fit.interval(p.name)
                 found.append(f"{p.property.replace('_', ' ')} {fit.values[p.name]:.4g} {p.unit} "
                              f"[{lo:.4g}, {hi:.4g}]")
-        held = [p.property.replace("_", " ") for p in fit.held if p.material == material]
+        held = [p.property.replace("_", " ") for p in fit.held if p.material == material
+                and not any(q.material == material and q.property in COMBINATIONS for q in fit.parameters)]
         tables["source"] = (
             f"laser characterization '{e.spec.name}' ({Path(e.where).name}; measurements {', '.join(files)}), "
             f"bounded least squares (tirelab {__version__}): {'; '.join(found)} at {t_c:g} degC ({pct} % intervals); "
@@ -150,7 +153,7 @@ def sampled_tires(tire: Tire, samples: int, seed: int = 0) -> list[Tire]:
         if c.parameters else np.zeros((samples, 0))
     out = []
     for z in draws:
-        factors = {tuple(name.split(".", 1)): math.exp(v) for name, v in zip(c.parameters, z)}
+        factors = factors_of({tuple(name.split(".", 1)): float(v) for name, v in zip(c.parameters, z)})
         raw = dict(tire.raw)
         raw["materials"] = {**tire.raw["materials"]}
         for material, tables in scaled_tables(tire, factors).items():
