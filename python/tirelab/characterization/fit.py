@@ -371,13 +371,11 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
         whole = problem_of(params, z)
         zw = np.array([z.get(p, 0.0) for p in params])
         jac_all = whole.jacobian(zw)
-        both_held = [m for m in dict.fromkeys(p.material for p in params)
-                     if {Parameter(m, q) for q in PROPERTIES} <= set(params) - set(free)]
-        if both_held:  # what the report and the combinations rest on: checked on the refined grid
+        full_cov, full_checks = _covariance(jac_all, bound) * max(1.0, chi2), {}
+        if _determined_combinations(params, free, full_cov, limit):
+            # a combination the report would claim: checked on the refined grid first
             full_cov, full_checks = _grid_checked(jac_all, problem_of(params, z, refined, 16), zw, limit, bound)
-        else:
-            full_cov, full_checks = _covariance(jac_all, bound), {}
-        full_cov *= max(1.0, chi2)
+            full_cov *= max(1.0, chi2)
         # a material whose conductivity and heat capacity are both held: the
         # combination the test determines, fitted as one parameter
         combos = [Parameter(m, c) for m, c in _determined_combinations(params, free, full_cov, limit)]
