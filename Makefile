@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/ride_bench.py
 	$(PY) benchmarks/study_bench.py 40
 	$(PY) benchmarks/fmu_bench.py
+	$(PY) benchmarks/characterization_bench.py
 
 clean:
 	rm -rf $(VENV) target demo-out

@@ -21,7 +21,7 @@ NOISE = {"tread": 0.15, "liner": 0.05}
 if __name__ == "__main__":
     e = Experiment.load(HERE / "laser_rear_180.yaml")
     fine = e.refined(3)
-    t = np.arange(0.0, 180.0 + 1e-9, 1.0)
+    t = np.arange(0.0, 120.0 + 1e-9, 1.0)
     px = np.arange(-12.0, 12.0 + 1e-9, 1.0) * 1e-3
     liner = [[0, 0], [3e-3, 0], [0, 3e-3], [6e-3, 0], [0, 6e-3], [10e-3, 0], [0, 10e-3], [15e-3, 0]]
     synthesize(fine, Tire.load("rear_180_55_ZR17"), {"tread": frames(t, px, px), "liner": points(t, liner)},

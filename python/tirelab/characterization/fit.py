@@ -206,9 +206,13 @@ class Fit:
                 continue
             got = [n for n in ("diffusivity", "effusivity") if c[n] <= limit]
             which = f"it determines their {' and '.join(got)} (+-{', +-'.join(f'{100 * c[n]:.2g} %' for n in got)})" \
-                if got else "nor their diffusivity or effusivity"
+                if got else (f"nor their diffusivity (+-{100 * c['diffusivity']:.2g} %) or effusivity "
+                             f"(+-{100 * c['effusivity']:.2g} %)")
             lines.append(f"cannot separate {c['material']}'s conductivity and heat capacity (+-{100 * c['conductivity']:.2g} "
                          f"and +-{100 * c['heat_capacity']:.2g} %, correlation {c['correlation']:+.2f}): {which}")
+        if self.suggestions:
+            lines.append("changes of the test, and what they would identify of what it did not "
+                         "(from their Jacobians at the base tire, the same cameras and noise; before the grid's check):")
         for s in self.suggestions:
             if s["identified"]:
                 lines.append(f"  {s['change']}: would identify {', '.join(s['identified'])}")
@@ -252,16 +256,18 @@ GRID_DEPENDENCE = 0.25
 
 
 def _grid_checked(jac: np.ndarray, fine: Problem, z: np.ndarray, limit: float, spread: float,
-                  r0: np.ndarray | None = None):
+                  r0: np.ndarray | None = None, among: np.ndarray | None = None):
     """The covariance of z (`_split`), with every weak direction (standard
     deviation over a tenth of `limit`) checked on the refined grid of
     `fine`: a direction whose sensitivity there differs by more than
-    GRID_DEPENDENCE is one the data do not determine. Returns the
-    covariance and, per checked direction, its sensitivity's change."""
+    GRID_DEPENDENCE is one the data do not determine (only directions with
+    a part over 0.3 in the parameters `among`, a mask, when given). Returns
+    the covariance and, per checked direction, its sensitivity's change."""
     if jac.shape[1] == 0:
         return np.zeros((0, 0)), {}
     _, s, vt = np.linalg.svd(jac, full_matrices=False)
-    weak = [k for k in range(len(s)) if s[k] > 0 and not s[k] * limit / 10 >= 1.0]
+    weak = [k for k in range(len(s)) if s[k] > 0 and not s[k] * limit / 10 >= 1.0
+            and (among is None or np.linalg.norm(vt[k][among]) > 0.3)]
     checks = {}
     if weak:
         r0 = fine.residuals(z) if r0 is None else r0
@@ -372,9 +378,12 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
         zw = np.array([z.get(p, 0.0) for p in params])
         jac_all = whole.jacobian(zw)
         full_cov, full_checks = _covariance(jac_all, bound) * max(1.0, chi2), {}
-        if _determined_combinations(params, free, full_cov, limit):
-            # a combination the report would claim: checked on the refined grid first
-            full_cov, full_checks = _grid_checked(jac_all, problem_of(params, z, refined, 16), zw, limit, bound)
+        claimed = {m for m, _ in _determined_combinations(params, free, full_cov, limit)}
+        if claimed:
+            # a combination the report would claim: its directions checked on the refined grid first
+            among = np.array([p.material in claimed for p in params])
+            full_cov, full_checks = _grid_checked(jac_all, problem_of(params, z, refined, 16), zw, limit, bound,
+                                                  among=among)
             full_cov *= max(1.0, chi2)
         # a material whose conductivity and heat capacity are both held: the
         # combination the test determines, fitted as one parameter

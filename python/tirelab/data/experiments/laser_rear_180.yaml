@@ -1,7 +1,7 @@
 # A laser heating test of the rear slick 180/55 ZR17 (the source paper's
 # TRTLab procedure): a Gaussian beam heats a spot on the tread for a minute,
 # a thermal camera records the tread around it and a second one the inner
-# liner behind it, for three minutes in all. The measurement files beside
+# liner behind it, for two minutes in all. The measurement files beside
 # this one are SYNTHETIC: made by scripts/make_laser_test.py from the shipped
 # tire with its tread 12 % more conductive and 8 % less capacitive than the
 # shipped values, and 0.15 K / 0.05 K of white camera noise.
@@ -18,7 +18,7 @@ laser:
   profile: gaussian
   start: 0 s
   stop: 60 s
-duration: 180 s
+duration: 120 s
 faces:
   # still lab air on the tread; the liner inside the mounted, deflated tire
   outer: {convection: 8 W/(m^2*K), emissivity: 0.95}
