@@ -29,7 +29,7 @@ def test_help_everywhere():
     assert "Usage" in tirelab("--help").stdout
     for cmd in ([], ["thermal"], ["telemetry", "slalom"], ["telemetry", "corner"], ["telemetry", "straight"],
                 ["tires", "list"], ["tires", "show"], ["demo"], ["mechanics", "curves"], ["mechanics", "run"], ["ride"],
-                ["study", "run"], ["study", "status"], ["study", "report"], ["report"]):
+                ["study", "run"], ["study", "status"], ["study", "report"], ["report"], ["characterize"]):
         r = runner.invoke(app, [*cmd, "--help"])
         assert r.exit_code == 0 and "Usage" in r.output, (cmd, r.output)
 
