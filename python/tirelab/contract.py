@@ -487,3 +487,52 @@ class BikeConfig(CoreModel):
     crash_roll: float
     max_path_error: float
     record_interval: float
+
+
+# -- the laser experiment (tirelab_core::characterization::experiment) ------------------------------------
+
+class ExperimentLayer(CoreModel):
+    name: str
+    thickness: float
+    heat_capacity: float
+    conductivity: float
+    conductivity_ratio: Annotated[list[float], Field(min_length=2, max_length=2)]
+    cells: int
+
+
+class Laser(CoreModel):
+    power: float
+    absorptivity: float
+    radius: float
+    profile: Literal["gaussian", "top_hat"]
+    on: float
+    off: float
+
+
+class FaceExchange(CoreModel):
+    convection: float
+    emissivity: float
+    ambient: float
+
+
+class Pixel(CoreModel):
+    x: float
+    y: float
+
+
+class Camera(CoreModel):
+    face: Literal["outer", "inner"]
+    pixels: list[Pixel]
+    times: list[float]
+
+
+class ExperimentConfig(CoreModel):
+    layers: list[ExperimentLayer]
+    in_plane_edges: list[float]
+    laser: Laser
+    outer: FaceExchange
+    inner: FaceExchange
+    initial_temperature: float
+    dt: float
+    duration: float
+    cameras: list[Camera]
