@@ -117,6 +117,15 @@ def test_a_bad_frames_file_is_one_line_naming_file_and_frame_or_key(tmp_path):
                coords={"time": t}).to_netcdf(tmp_path / "nopos.nc")
     with pytest.raises(ParameterError, match=r"nopos.nc: coordinate 'y' is missing: the pixel positions"):
         read_measurement(tmp_path / "nopos.nc")
+    xr.Dataset({"temperature": (("time", "y", "x"), np.full((3, 2, 2), 300.0), {"units": "K"})},
+               coords={"time": ("time", t, {"units": "s"}), "x": x, "y": y}).to_netcdf(tmp_path / "nounit.nc")
+    with pytest.raises(ParameterError, match=r"nounit.nc: coordinate 'x' has no 'units' attribute"):
+        read_measurement(tmp_path / "nounit.nc")
+    xr.Dataset({"temperature": (("time", "y", "x", "band"), np.full((3, 2, 2, 2), 300.0), {"units": "K"})},
+               coords={"time": ("time", t, {"units": "s"}), "x": ("x", x, {"units": "m"}),
+                       "y": ("y", y, {"units": "m"})}).to_netcdf(tmp_path / "band.nc")
+    with pytest.raises(ParameterError, match=r"band.nc: variable 'temperature' has the dimension\(s\) band"):
+        read_measurement(tmp_path / "band.nc")
 
 
 @pytest.mark.parametrize("change, says", [
@@ -125,14 +134,15 @@ def test_a_bad_frames_file_is_one_line_naming_file_and_frame_or_key(tmp_path):
     ({"laser.stop": "0 s"}, "key 'laser.stop'"),
     ({"faces.outer.emissivity": 1.5}, "key 'faces.outer.emissivity'"),
     ({"fit.parameters": ["tread.conductance"]}, "fit.parameters.0 'tread.conductance': expected material.property"),
-    ({"cameras.tread.file": "missing.csv"}, "missing.csv: no such measurement file"),
+    ({"cameras.tread.file": "missing.csv"}, "cameras.tread.file: no such measurement file"),
+    ({"laser.start": "40 s", "laser.stop": "50 s"}, "laser.start 40 s: the laser switches on after the record ends"),
 ])
 def test_a_bad_experiment_is_one_line_naming_file_and_key(tmp_path, change, says):
     e = synthetic(tmp_path, {})
     experiment(tmp_path, **change)
     with pytest.raises(ParameterError) as err:
         fit(Experiment.load(tmp_path / "experiment.yaml"), TIRE)
-    assert says in str(err.value) and "experiment.yaml" in str(err.value) or "missing.csv" in str(err.value)
+    assert says in str(err.value) and "experiment.yaml" in str(err.value), str(err.value)
     assert "\n" not in str(err.value)
     assert e is not None
 
@@ -258,7 +268,8 @@ def test_the_fitted_tire_inherits_the_base_and_carries_the_fit(tmp_path):
     assert "laser characterization 'small'" in fitted.spec.materials["tread"].source
     c = fitted.spec.characterization
     assert c.parameters == ["tread.conductivity", "tread.heat_capacity"]
-    assert np.allclose(c.log_covariance, r.covariance)
+    b = np.array([r.grid_bias[p.name] for p in r.parameters])
+    assert np.allclose(c.log_covariance, r.covariance + np.outer(b, b))  # the intervals' whole uncertainty
     # drawn tires spread as the covariance says
     drawn = sampled_tires(fitted, 400, seed=1)
     k = np.log([at_temperature(d.spec.materials["tread"].conductivity, "W/(m*K)", t0) for d in drawn])
@@ -278,6 +289,10 @@ def test_characterize_on_the_command_line(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 2 and run.stderr.count("\n") == 1 and "laser.power" in run.stderr
     assert "Traceback" not in run.stderr and not (tmp_path / "again.yaml").exists()
+    run = subprocess.run([sys.executable, "-m", "tirelab.cli", "characterize", str(tmp_path / "experiment.yaml"),
+                          "--tire", "rear_180_55_ZR17", "--out", str(tmp_path / "again.yaml"), "--figure",
+                          str(tmp_path / "fig.txt")], capture_output=True, text=True)
+    assert run.returncode == 2 and "--figure" in run.stderr and not (tmp_path / "again.yaml").exists()
 
 
 def test_the_fits_uncertainty_is_carried_to_a_thermal_run(tmp_path):

@@ -332,10 +332,17 @@ def characterize(
         raise ParameterError(f"--out {out_file}: the fitted tire is a YAML file (.yaml)")
     if not out_file.parent.is_dir():
         raise ParameterError(f"--out {out_file}: no folder {out_file.parent}")
+    picture = figure or out_file.with_suffix(".png")
+    if picture.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise ParameterError(f"--figure {picture}: a .png, .svg or .pdf file")
+    if not picture.parent.is_dir():
+        raise ParameterError(f"--figure {picture}: no folder {picture.parent}")
     result = fit(Experiment.load(experiment_file), Tire.load(tire), starts=starts)
     out.print(result.report(), markup=False, highlight=False)
+    if not result.parameters:
+        raise ParameterError(f"{experiment_file}: the test identified none of the parameters: no fitted tire written")
+    draw(result, picture)
     write_fitted_tire(result, out_file)
-    picture = draw(result, figure or out_file.with_suffix(".png"))
     out.print(f"fitted tire {out_file}; figure {picture}")
 
 

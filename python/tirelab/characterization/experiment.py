@@ -147,6 +147,9 @@ class ExperimentSpec(Spec):
 
     @model_validator(mode="after")
     def _spot(self):
+        if self.laser.start >= self.duration:
+            raise ValueError(f"laser.start {self.laser.start:g} s: the laser switches on after the record ends "
+                             f"(duration {self.duration:g} s)")
         if self.laser.radius >= self.grid.half_width:
             raise ValueError(f"laser.radius {self.laser.radius * 1e3:g} mm: the spot is larger than the sample "
                              f"(grid.half_width {self.grid.half_width * 1e3:g} mm)")
@@ -249,6 +252,8 @@ class Experiment:
             for name, cam in self.spec.cameras.items():
                 path = Path(cam.file)
                 path = path if path.is_absolute() else self.folder / path
+                if not path.exists():
+                    raise ParameterError(f"{self.where}: cameras.{name}.file: no such measurement file {path}")
                 m = read_measurement(path, max_radius=cam.max_radius, stride=cam.pixel_stride)
                 late = m.times[m.times > self.spec.duration + 1e-9]
                 if late.size:

@@ -128,6 +128,12 @@ class Fit:
     grid_bias: dict[str, float] = field(default_factory=dict)
     #: The weak directions checked on the refined grid, and their sensitivity's relative change there.
     grid_checks: dict[str, float] = field(default_factory=dict)
+    #: Identified parameters that ended on a bound (their interval then means little).
+    at_bound: list[str] = field(default_factory=list)
+    #: Whether the last local fit met its tolerances (not its evaluation limit).
+    converged: bool = True
+    #: The fitted model's largest face temperature rise, K: the properties are taken as constant over it.
+    peak_rise: float = 0.0
 
     @property
     def z_quantile(self) -> float:
@@ -218,6 +224,16 @@ class Fit:
                 lines.append(f"  {s['change']}: would identify {', '.join(s['identified'])}")
             else:
                 lines.append(f"  {s['change']}: would identify none of them")
+        if self.held and self.parameters:
+            lines.append("the intervals take the held values as exact: an error in them moves the identified ones "
+                         "through their correlation")
+        for name in self.at_bound:
+            lines.append(f"warning: {name} ended on its bound (fit.bounds): its interval means little")
+        if not self.converged:
+            lines.append("warning: the last fit stopped at its evaluation limit, not at its tolerances")
+        if self.peak_rise > 30.0:
+            lines.append(f"warning: the faces rise by up to {self.peak_rise:.0f} K: the properties are identified as "
+                         "constants over it, at the sample's temperature; a weaker laser keeps that true")
         for s in self.starts[1:]:
             if s["distinct"]:
                 lines.append(f"start {s['start']}: another minimum, cost {s['cost']:.6g} against {self.starts[0]['cost']:.6g}")
@@ -305,7 +321,13 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
     bound = math.log(spec.bounds)
     limit = spec.max_relative_uncertainty
     measured = experiment.measurements
-    noise = {n: experiment.spec.cameras[n].noise or record_noise(m.values) for n, m in measured.items()}
+    noise = {}
+    for n, m in measured.items():
+        try:
+            noise[n] = experiment.spec.cameras[n].noise or record_noise(m.values)
+        except ValueError as e:
+            raise ParameterError(f"{experiment.where}: cameras.{n}.noise: {m.file} has {e}: give the camera's "
+                                 "noise") from None
     cost = [0.0]
     listed = list(params)
 
@@ -405,7 +427,9 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
                  covariance=cov, noise=noise, level=spec.level, held=held,
                  full_parameters=params, full_covariance=full_cov, fitted=fitted, rms=rms, runs=round(cost[0]),
                  max_relative_uncertainty=limit, grid_bias={p.name: float(b) for p, b in zip(free, bias)},
-                 grid_checks=full_checks)
+                 grid_checks=full_checks, at_bound=[p.name for p in free if abs(z[p]) > 0.999 * bound],
+                 converged=bool(best.status > 0) if free else True,
+                 peak_rise=max(float(np.max(v)) for v in fitted.values()) - experiment.spec.temperature)
     ranked = sorted(sols, key=lambda r: r.cost)
     result.starts = [{"start": i, "cost": float(r.cost),
                       "distinct": bool(np.max(np.abs(r.x - ranked[0].x)) > 0.01 and r.cost > ranked[0].cost * (1 + 1e-6))}
@@ -463,7 +487,7 @@ def record_noise(values: np.ndarray) -> float:
     laser's switching)."""
     d2 = np.diff(values, n=2, axis=0).ravel()
     if d2.size == 0:
-        raise ParameterError("a camera with fewer than 3 frames: give its noise")
+        raise ValueError("fewer than 3 frames")
     return max(float(np.median(np.abs(d2)) / 0.674489750196 / math.sqrt(6.0)), 1e-6)
 
 
@@ -505,6 +529,7 @@ def suggestions(experiment: Experiment, base: list[Layer], params: list[Paramete
             if "duration" in change:
                 rate = (len(times) - 1) / (times[-1] - times[0])
                 times = times[0] + np.arange(round((times[-1] - times[0]) * change["duration"] * rate) + 1) / rate
+                times = times[times <= spec.duration * change["duration"]]
             cams[n] = (times, m.pixels)
         if "duration" in change:
             duration = spec.duration * change["duration"]

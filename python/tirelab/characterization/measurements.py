@@ -112,28 +112,35 @@ def read_frames_netcdf(path: Path, max_radius: float | None = None, stride: int 
             if dim not in ds.coords:
                 raise ParameterError(f"{path}: coordinate '{dim}' is missing: the "
                                      f"{'frame times' if dim == 'time' else 'pixel positions'} are needed")
+        extra = [d for d in v.dims if d not in ("time", "y", "x")]
+        if extra:
+            raise ParameterError(f"{path}: variable 'temperature' has the dimension(s) {', '.join(map(str, extra))} "
+                                 "beyond (time, y, x)")
         v = v.transpose("time", "y", "x")
 
         def si(name, default):
             unit = ds[name].attrs.get("units", default) if name != "temperature" else v.attrs.get("units")
             if unit is None:
-                raise ParameterError(f"{path}: variable 'temperature' has no 'units' attribute (K or degC)")
+                raise ParameterError(f"{path}: {'variable' if name == 'temperature' else 'coordinate'} '{name}' has "
+                                     f"no 'units' attribute (e.g. {'K or degC' if name == 'temperature' else 's' if name == 'time' else 'mm or m'})")
             try:
                 return to_si(ds[name].values if name != "temperature" else v.values, unit,
                              {"time": "s", "x": "m", "y": "m", "temperature": "K"}[name])
             except ValueError as e:
                 raise ParameterError(f"{path}: {name}: {e}") from None
 
-        times, x, y, frames = si("time", "s"), si("x", "m"), si("y", "m"), si("temperature", None)
+        times, x, y, frames = si("time", None), si("x", None), si("y", None), si("temperature", None)
     for name, c in (("x", x), ("y", y)):
         if not np.all(np.isfinite(c)):
             raise ParameterError(f"{path}: coordinate '{name}' has positions that are not numbers")
+    if x.size == 0 or y.size == 0:
+        raise ParameterError(f"{path}: no pixels (x has {x.size}, y {y.size})")
     xs, ys = x[::stride], y[::stride]
     frames = frames[:, ::stride, ::stride]
     gx, gy = np.meshgrid(xs, ys)
     keep = np.ones(gx.shape, bool) if max_radius is None else np.hypot(gx, gy) <= max_radius
     if not keep.any():
-        raise ParameterError(f"{path}: no pixel within max_radius {max_radius * 1e3:g} mm of the spot")
+        raise ParameterError(f"{path}: no pixel within max_radius {(max_radius or 0.0) * 1e3:g} mm of the spot")
     pixels = np.column_stack([gx[keep], gy[keep]])
     return _checked(path, times, pixels, frames[:, keep], "frame")
 

@@ -70,7 +70,9 @@ def fitted_tire(fit: Fit, out: Path, measurement_names: list[str] | None = None)
             f"the base tire's tables scaled to these values, their temperature dependence kept"
             + (f"; {' and '.join(held)} not identified, the base tire's" if held else "")
             + f". Base: {tire.spec.materials[material].source}")
-    C = fit.covariance
+    # what is carried forward: the statistical covariance and the grid's bias, as the intervals have it
+    b = np.array([fit.grid_bias.get(p.name, 0.0) for p in fit.parameters])
+    C = np.asarray(fit.covariance) + np.outer(b, b) if fit.parameters else np.zeros((0, 0))
     return {
         "base": _base_reference(tire, out),
         "name": f"{tire.name}_characterized",
@@ -149,7 +151,7 @@ def sampled_tires(tire: Tire, samples: int, seed: int = 0) -> list[Tire]:
         raise ParameterError(f"{tire.where}: no characterization section (write one with `tirelab characterize`)")
     rng = np.random.default_rng(seed)
     cov = np.asarray(c.log_covariance, float)
-    draws = rng.multivariate_normal(np.zeros(len(c.parameters)), cov, size=samples, method="cholesky") \
+    draws = rng.multivariate_normal(np.zeros(len(c.parameters)), cov, size=samples, method="eigh") \
         if c.parameters else np.zeros((samples, 0))
     out = []
     for z in draws:

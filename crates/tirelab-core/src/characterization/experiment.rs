@@ -22,9 +22,9 @@
 //!   correction per direction, each a set of tridiagonal solves; Crank-
 //!   Nicolson weighting): second order in dt, unconditionally stable. After
 //!   each switch of the laser the steps start at dt / 32 and double.
-//! - Cameras: the face temperature field at pixel positions (bilinear
-//!   between cell centres, mirrored at the symmetry planes), at their frame
-//!   times.
+//! - Cameras: the face temperature field at pixel positions (cubic between
+//!   cell centres, their mirror images across the symmetry planes among
+//!   them), at their frame times.
 
 use schemars::JsonSchema;
 use serde::Deserialize;

@@ -8,11 +8,12 @@
 name: laser_rear_180
 source: >-
   synthetic test (scripts/make_laser_test.py); laser, optics and cameras
-  representative of a lab set-up: a 1 W diode, 2.5 mm 1/e^2 beam radius,
-  tread absorptivity 0.92 (carbon-black-filled rubber at near infrared)
+  representative of a lab set-up: a 0.1 W diode (the tread rises by about
+  35 K), 2.5 mm 1/e^2 beam radius, tread absorptivity 0.92
+  (carbon-black-filled rubber at near infrared)
 temperature: 25 degC
 laser:
-  power: 1.0 W
+  power: 0.1 W
   absorptivity: 0.92
   radius: 2.5 mm
   profile: gaussian
