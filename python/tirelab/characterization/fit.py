@@ -231,7 +231,7 @@ class Fit:
             lines.append(f"warning: {name} ended on its bound (fit.bounds): its interval means little")
         if not self.converged:
             lines.append("warning: the last fit stopped at its evaluation limit, not at its tolerances")
-        if self.peak_rise > 30.0:
+        if self.peak_rise > 50.0:
             lines.append(f"warning: the faces rise by up to {self.peak_rise:.0f} K: the properties are identified as "
                          "constants over it, at the sample's temperature; a weaker laser keeps that true")
         for s in self.starts[1:]:
