@@ -595,4 +595,183 @@ mod tests {
             }
         }
     }
+
+    /// A wall of the given radii (band's edge, bead) and material, n cells.
+    fn tapered(n: usize, (re, rb): (f64, f64), material: Material) -> ThermalWheel {
+        let mut cfg = wheel(n, 100.0);
+        cfg.sidewall.edge_radius = re;
+        cfg.sidewall.bead_radius = rb;
+        cfg.sidewall.material = material;
+        cfg
+    }
+
+    /// Each invalid entry is refused under its own key; the ends of the
+    /// ranges (1 and 200 nodes, a brake share of 0 and 1) are accepted.
+    #[test]
+    fn a_bad_wheel_is_refused_naming_its_key() {
+        assert!(wheel(24, 100.0).validate().is_ok());
+        type Edit = fn(&mut ThermalWheel);
+        let cases: [(&str, Edit); 21] = [
+            ("wheel.sidewall.length", |w| w.sidewall.length = 0.0),
+            ("wheel.sidewall.thickness", |w| w.sidewall.thickness = -1e-3),
+            ("wheel.sidewall.nodes", |w| w.sidewall.nodes = 0),
+            ("wheel.sidewall.nodes", |w| w.sidewall.nodes = 201),
+            ("wheel.sidewall.material.density", |w| w.sidewall.material.density = -1.0),
+            ("wheel.sidewall.edge_radius", |w| w.sidewall.edge_radius = 0.0),
+            ("wheel.sidewall.bead_radius", |w| w.sidewall.bead_radius = f64::NAN),
+            ("wheel.rim.mass", |w| w.rim.mass = 0.0),
+            ("wheel.rim.specific_heat", |w| w.rim.specific_heat = -900.0),
+            ("wheel.rim.radius", |w| w.rim.radius = 0.0),
+            ("wheel.rim.outside_area", |w| w.rim.outside_area = -0.1),
+            ("wheel.rim.cavity_area", |w| w.rim.cavity_area = -0.1),
+            ("wheel.rim.outside_convection.h", |w| w.rim.outside_convection = RimConvection::Constant { h: -1.0 }),
+            ("wheel.rim.outside_convection.scale", |w| w.rim.outside_convection = RimConvection::RotatingDisc { scale: -1.0 }),
+            ("wheel.rim.cavity_convection.h0", |w| w.rim.cavity_convection.h0 = -1.0),
+            ("wheel.rim.cavity_convection.h1", |w| w.rim.cavity_convection.h1 = -1.0),
+            ("wheel.rim.cavity_convection.exponent", |w| w.rim.cavity_convection.exponent = -1.0),
+            ("wheel.rim.bead_contact_conductance", |w| w.rim.bead_contact_conductance = -1.0),
+            ("wheel.rim.bead_seat_width", |w| w.rim.bead_seat_width = -1.0),
+            ("wheel.rim.brake_share", |w| w.rim.brake_share = -0.1),
+            ("wheel.rim.brake_share", |w| w.rim.brake_share = 1.1),
+        ];
+        for (key, edit) in cases {
+            let mut w = wheel(24, 100.0);
+            edit(&mut w);
+            assert_eq!(w.validate().err().map(|e| e.key), Some(key.to_string()), "{key}");
+        }
+        let ends: [Edit; 4] = [
+            |w| w.sidewall.nodes = 1,
+            |w| w.sidewall.nodes = 200,
+            |w| w.rim.brake_share = 0.0,
+            |w| w.rim.brake_share = 1.0,
+        ];
+        for edit in ends {
+            let mut w = wheel(24, 100.0);
+            edit(&mut w);
+            assert!(w.validate().is_ok());
+        }
+    }
+
+    /// What the band reads of the wheel, by hand on a tapered wall (edge
+    /// radius 0.27 m, bead 0.216 m, 4 cells of 15 mm, 4 mm thick) whose
+    /// conductivity and capacity vary with temperature: each cell is a
+    /// frustum strip, face area pi (r_i + r_i+1) ds and volume that times t;
+    /// the sidewall temperatures are the volume means, the stored energy the
+    /// cells' rho c (T - 273) V (the enthalpy's zero is the capacity table's
+    /// first point; c constant here) plus the rim's m c T. Round-off only:
+    /// 1e-12 relative.
+    #[test]
+    fn the_wheel_s_accessors_follow_its_geometry_and_tables() {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+        let (n, re, rb, t, ds) = (4, 0.27, 0.216, 0.004, 0.015);
+        let r = |i: usize| re + (rb - re) * i as f64 / n as f64;
+        let volume = |i: usize| PI * (r(i) + r(i + 1)) * ds * t;
+        // Linear k from 0.2 at 273 K to 0.3 at 373 K; c constant.
+        let mut m = rubber(0.2);
+        m.conductivity = PropertyTable { temperature: vec![273.0, 373.0], value: vec![0.2, 0.3] };
+        let temps = [323.0, 313.0, 303.0, 298.0, 348.0, 338.0, 328.0, 318.0, 305.0];
+        let w = Wheel::new(tapered(n, (re, rb), m.clone()), &temps);
+        assert_eq!(Wheel::state_len(&tapered(n, (re, rb), m.clone())), 9);
+        assert_eq!(w.state(), temps.to_vec());
+        assert_eq!(w.rim_temperature(), 305.0);
+        assert_eq!(w.edge_temperatures(), [323.0, 348.0]);
+        let [kl, kr] = w.edge_conductivities();
+        assert!(close(kl, 0.25) && close(kr, 0.275), "{kl} {kr}");
+        assert!(close(w.edge_perimeter(), 2.0 * PI * re));
+        assert_eq!(w.thickness(), t);
+        let v: f64 = (0..n).map(volume).sum();
+        let mean = |o: usize| (0..n).map(|i| temps[o + i] * volume(i)).sum::<f64>() / v;
+        let [left, right] = w.sidewall_temperatures();
+        assert!(close(left, mean(0)) && close(right, mean(n)), "{left} {right}");
+        let walls: f64 = (0..2 * n).map(|c| 1150.0 * 1500.0 * (temps[c] - 273.0) * volume(c % n)).sum();
+        assert!(close(w.stored_energy(), walls + 4.0 * 900.0 * 305.0), "{}", w.stored_energy());
+        // The band's half cell (half_dy / (k_band band_face)) in series with
+        // the wall's half cell (ds/2 / (k_wall t share arc)).
+        let (k_wall, half_dy, band_face, k_band, share, arc) = (0.25, 0.01, 2e-5, 0.3, 0.25, 0.1);
+        let by_hand = 1.0 / (half_dy / (k_band * band_face) + 0.5 * ds / (k_wall * t * share * arc));
+        let g = w.edge_conductance(k_wall, half_dy, band_face, 1.0 / k_band, share, arc);
+        assert!(close(g, by_hand), "{g} vs {by_hand}");
+        // The stability limit's inputs: the table's highest k over the half
+        // cell, and the table's lowest rho c times the first cell's volume.
+        m.conductivity = PropertyTable { temperature: vec![273.0, 323.0, 373.0], value: vec![0.2, 0.35, 0.3] };
+        m.specific_heat = PropertyTable { temperature: vec![273.0, 323.0, 373.0], value: vec![1500.0, 1300.0, 1400.0] };
+        let (k_half, c_first) = Wheel::new(tapered(n, (re, rb), m), &temps).edge_limits();
+        assert!(close(k_half, 0.35 / (0.5 * ds)) && close(c_first, 1150.0 * 1300.0 * volume(0)), "{k_half} {c_first}");
+    }
+
+    /// Walls radiate with the secant coefficient at their mean temperature:
+    /// for walls held (a step of 1 ns, k so high that the half thickness
+    /// adds nothing: 2e-12 m^2 K/W against the film's 1.4e-2) at one
+    /// temperature Tw, the radiative flow is the Stefan-Boltzmann flux
+    /// eps sigma (Tr^4 - Tw^4) over both walls' outer faces, 2 x 2 pi r L,
+    /// the convective h_c (Tc - Tw) over the same area, with the sinks
+    /// apart (Tc 300 K, Tr 280 K). With the walls at 350 and 330 K, the
+    /// secant is taken at 340 K for both. The walls move by 5e-10 K in the
+    /// step: 1e-8 relative.
+    #[test]
+    fn sidewalls_radiate_at_their_mean_temperature() {
+        let (eps, h_c, tc, tr) = (0.9, 60.0, 300.0, 280.0);
+        let mut cfg = wheel(6, 0.0);
+        cfg.sidewall.material = rubber(1e9);
+        let area = 2.0 * 2.0 * PI * 0.25 * 0.06;
+        let d = WheelDrive {
+            outside: OutsideExchange { convective: h_c, t_convective: tc, radiative: 1.0, t_radiant: tr, emissivity: eps },
+            h_inside: 0.0, edge_heat: [0.0; 2], ..drive(0.0)
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-8 * b.abs();
+        let mut w = Wheel::new(cfg.clone(), &[350.0; 13]);
+        let (_, p) = w.step(1e-9, &d, held_air());
+        let radiated = eps * crate::thermal::radiation::STEFAN_BOLTZMANN * (tr.powi(4) - 350f64.powi(4)) * area;
+        assert!(close(p.sidewall_radiation, radiated), "{} vs {radiated}", p.sidewall_radiation);
+        assert!(close(p.sidewall_convection, h_c * (tc - 350.0) * area), "{}", p.sidewall_convection);
+        let mut start = [350.0; 13];
+        start[6..12].fill(330.0);
+        let mut w = Wheel::new(cfg, &start);
+        let (_, p) = w.step(1e-9, &d, held_air());
+        let h_r = eps * crate::thermal::radiation::STEFAN_BOLTZMANN * (340f64.powi(2) + tr * tr) * (340.0 + tr);
+        let radiated = h_r * 0.5 * area * ((tr - 350.0) + (tr - 330.0));
+        assert!(close(p.sidewall_radiation, radiated), "{} vs {radiated}", p.sidewall_radiation);
+        assert!(close(p.sidewall_convection, h_c * 0.5 * area * ((tc - 350.0) + (tc - 330.0))), "{}", p.sidewall_convection);
+    }
+
+    /// The rim off its beads (no seat contact) is one lumped node between
+    /// the outside air (a rotating disc, Nusselt scaled by 1.3), the inner
+    /// air through the well (h0 + h1 |v|^n, driven backwards) and the brake;
+    /// the walls do not see the inner air (h_inside 0). One backward-Euler
+    /// step: with the inner air held at 320 K, (C + Go + Gi) T' = C T + Go
+    /// Tout + Gi Tin + brake, C = m c / dt, Go and Gi at the step's start;
+    /// with the inner air modelled (its row's capacity, and the liner's
+    /// num - den T_air'), each of the two bodies' balances holds. Round-off:
+    /// 1e-12.
+    #[test]
+    fn the_rim_exchanges_with_both_airs_and_the_brake() {
+        let mut cfg = wheel(4, 0.0);
+        cfg.rim.cavity_area = 0.15;
+        cfg.rim.cavity_convection = InsideConvection { h0: 5.0, h1: 2.0, exponent: 0.8 };
+        cfg.rim.outside_convection = RimConvection::RotatingDisc { scale: 1.3 };
+        let d = WheelDrive { speed: -30.0, spin: 100.0, braking: 2e3, h_inside: 0.0, edge_heat: [0.0; 2], ..drive(0.0) };
+        let (dt, t0, t_in) = (2.0, 350.0, 320.0);
+        let mut start = [T_AIR; 9];
+        start[8] = t0;
+        let g_o = 0.25 * 1.3 * rotating_disc_h(100.0, 0.22, t0, T_AIR, 101_325.0);
+        let g_i = 0.15 * (5.0 + 2.0 * 30f64.powf(0.8));
+        let c = 4.0 * 900.0 / dt;
+        let mut w = Wheel::new(cfg.clone(), &start);
+        let (t_air, p) = w.step(dt, &d, AirRow { temperature: t_in, ..held_air() });
+        let t1 = (c * t0 + g_o * T_AIR + g_i * t_in + 1e3) / (c + g_o + g_i);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+        assert_eq!(t_air, t_in);
+        assert!(close(w.rim_temperature(), t1), "{} vs {t1}", w.rim_temperature());
+        assert!(close(p.rim_convection, g_o * (T_AIR - t1)) && close(p.inside, g_i * (t_in - t1)), "{p:?}");
+        assert_eq!(p.brake, 1e3);
+        let mut w = Wheel::new(cfg, &start);
+        let air = AirRow { capacity: 25.0 / dt, temperature: t_in, num: 40.0, den: 0.5, fixed: false };
+        let (ta, p) = w.step(dt, &d, air);
+        let tr = w.rim_temperature();
+        let rim = c * (tr - t0) - (g_o * (T_AIR - tr) + g_i * (ta - tr) + 1e3);
+        let inner = air.capacity * (ta - t_in) - (air.num - air.den * ta + g_i * (tr - ta));
+        assert!(rim.abs() < 1e-12 * c * t0 && inner.abs() < 1e-12 * air.capacity * t_in, "{rim} {inner}");
+        assert!(close(p.inside, g_i * (ta - tr)), "{p:?}");
+        assert!(ta > t_in, "the warmer rim warms the inner air: {ta}");
+    }
 }
