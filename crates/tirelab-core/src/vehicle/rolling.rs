@@ -65,4 +65,33 @@ mod tests {
         assert_eq!(LAW.force(&at(0.36, [10.0, 1.0, 0.0], 0.0)), [0.0; 3]);
         assert_eq!(LAW.force(&at(0.3499, [10.0, 1.0, 5.0], 0.0)), [0.0; 3]);
     }
+
+    /// A locked wheel (no spin) dragged at V over the road while it sinks
+    /// at w, turned by psi about the normal: its material point at the
+    /// contact slides at the centre's velocity, so the road pushes it up by
+    /// k d + c w and back against the sliding by creep V, whatever psi:
+    /// F = (-creep V, 0, k d + c w) in the world frame (the contact frame's
+    /// x, y turned by psi give it back). Round-off of the 1 mm deflection:
+    /// 1e-6 N.
+    #[test]
+    fn a_locked_wheel_is_dragged_back_against_its_sliding() {
+        let (v, sink) = (3.0, 0.02);
+        for psi in [0.0f64, 0.4, -1.1, 2.5] {
+            let w = WheelPose { centre: [0.0, 0.0, 0.349], axis: [-psi.sin(), psi.cos(), 0.0], velocity: [v, 0.0, -sink], carrier_rate: [0.0; 3], spin: 0.0 };
+            let c = contact(&KNIFE, &w, &Road::default()).unwrap();
+            let f = LAW.force(&c);
+            let expected = [-1e4 * v, 0.0, 1e6 * 1e-3 + 1e3 * sink];
+            assert!((0..3).all(|i| (f[i] - expected[i]).abs() < 1e-6), "psi {psi}: {f:?}");
+        }
+    }
+
+    /// Just touching (no deflection) the wheel feels nothing even while it
+    /// moves into the road: the law acts only on a pressed wheel.
+    #[test]
+    fn a_wheel_just_touching_feels_nothing() {
+        let c = at(0.35, [10.0, 1.0, -2.0], 0.0);
+        assert_eq!(c.deflection, 0.0);
+        assert!(c.rate > 0.0);
+        assert_eq!(LAW.force(&c), [0.0; 3]);
+    }
 }
