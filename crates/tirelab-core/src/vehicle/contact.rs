@@ -280,4 +280,35 @@ mod tests {
             }
         }
     }
+
+    /// A contact that moves only sideways slips at a right angle:
+    /// alpha = atan2(vy, 0) = +-pi/2 (only a contact that does not move at
+    /// all has alpha 0).
+    #[test]
+    fn a_contact_moving_sideways_slips_at_a_right_angle() {
+        let w = WheelPose { velocity: [0.0, 2.0, 0.0], ..pose([0.0, 0.0, 0.3], [0.0, 1.0, 0.0]) };
+        let c = contact(&G, &w, &Road::default()).unwrap();
+        assert_eq!((c.vx, c.vy), (0.0, 2.0));
+        assert_eq!(c.slip_angle(), std::f64::consts::FRAC_PI_2);
+        assert_eq!(Contact { vy: -2.0, ..c }.slip_angle(), -std::f64::consts::FRAC_PI_2);
+    }
+
+    /// Just touching at camber gamma, the contact lies R0 - rho + rho
+    /// cos(gamma) from the axle within the wheel plane (the crown circle's
+    /// centre R0 - rho out, then rho along the normal, whose part in the
+    /// plane is cos(gamma)): the drop from R0 is rho (1 - cos(gamma)).
+    #[test]
+    fn the_rolling_radius_drops_with_camber_as_the_contact_moves_round_the_crown() {
+        for gamma in [0.0f64, 0.5, -0.9] {
+            let axis = [0.0, gamma.cos(), gamma.sin()];
+            let centre = [0.0, 0.0, (0.3 - 0.08) * gamma.cos() + 0.08];
+            let c = contact(&G, &pose(centre, axis), &Road::default()).unwrap();
+            let lever = add(c.point, scaled(centre, -1.0));
+            let in_plane = add(lever, scaled(axis, -dot(lever, axis)));
+            let radius = dot(in_plane, in_plane).sqrt();
+            let drop = c.camber_radius_drop(0.08);
+            assert!((radius - (0.3 - drop)).abs() < 1e-14, "gamma {gamma}: {radius} vs {}", 0.3 - drop);
+            assert!((drop - 0.08 * (1.0 - gamma.cos())).abs() < 1e-15);
+        }
+    }
 }

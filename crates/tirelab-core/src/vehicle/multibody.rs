@@ -150,4 +150,48 @@ mod tests {
         assert!((0..6).all(|i| (xfrc[6 + i] - expected[i]).abs() < 1e-12), "{xfrc:?}");
         assert_eq!(&xfrc[..6], &[0.0; 6]);
     }
+
+    /// Body 2 of three, every component non-zero, by hand: angular velocity
+    /// w = (1, 2, 3), linear velocity (0.5, -0.25, 2) at the root's centre
+    /// of mass (0.1, 0.2, 0.3); a point r = (4, 5, 6) from it moves at
+    /// v + w x r, w x r = (2 6 - 3 5, 3 4 - 1 6, 1 5 - 2 4) = (-3, 6, -3).
+    /// The wheel's axis is the body's y column (0.6, 0.8, 0) of a rotation
+    /// about z, its carrier rate w less spin 2 times that axis. A force
+    /// F = (1, 2, 3) at r = (4, 5, 6) from the centre of mass has the moment
+    /// r x F = (5 3 - 6 2, 6 1 - 4 3, 4 2 - 5 1) = (3, -6, 3); with a couple
+    /// (1, 0, 0) its power is F.v(com) + M.w = 6 + 1 = 7 W.
+    #[test]
+    fn rates_moments_and_power_of_a_body_in_general_position() {
+        let mut cvel = vec![9.0; 12];
+        cvel.extend([1.0, 2.0, 3.0, 0.5, -0.25, 2.0]);
+        let mut xpos = vec![-7.0; 6];
+        xpos.extend([4.1, 5.2, 6.3]);
+        let mut xipos = vec![-8.0; 6];
+        xipos.extend([4.1, 5.2, 6.3]);
+        let mut xmat = vec![0.5; 18];
+        xmat.extend([0.8, 0.6, 0.0, -0.6, 0.8, 0.0, 0.0, 0.0, 1.0]);
+        let qvel = [5.0, 5.0, 2.0, 5.0];
+        let s = BodyStates { xpos: &xpos, xmat: &xmat, xipos: &xipos, cvel: &cvel, root_com: [0.1, 0.2, 0.3], qvel: &qvel };
+        let close = |a: Vec3, b: Vec3| (0..3).all(|i| (a[i] - b[i]).abs() < 1e-12);
+        assert_eq!(s.angular_velocity(2), [1.0, 2.0, 3.0]);
+        assert!(close(s.point_velocity(2, [4.1, 5.2, 6.3]), [0.5 - 3.0, -0.25 + 6.0, 2.0 - 3.0]), "{:?}", s.point_velocity(2, [4.1, 5.2, 6.3]));
+        assert!(close(s.point_velocity(2, [0.1, 0.2, 0.3]), [0.5, -0.25, 2.0]));
+        let w = s.wheel(WheelLink { body: 2, spin_dof: 2 });
+        assert_eq!(w.centre, [4.1, 5.2, 6.3]);
+        assert_eq!(w.axis, [0.6, 0.8, 0.0]);
+        assert_eq!(w.spin, 2.0);
+        assert!(close(w.velocity, [-2.5, 5.75, -1.0]), "{:?}", w.velocity);
+        assert!(close(w.carrier_rate, [1.0 - 1.2, 2.0 - 1.6, 3.0]), "{:?}", w.carrier_rate);
+        assert_eq!(s.centre_of_mass(2), [4.1, 5.2, 6.3]);
+        let wrench = Wrench::at_point(&s, 2, [1.0, 2.0, 3.0], [8.1, 10.2, 12.3]);
+        assert_eq!(wrench.body, 2);
+        assert!(close(wrench.torque, [3.0, -6.0, 3.0]), "{:?}", wrench.torque);
+        let wrench = wrench.with_couple([1.0, 0.0, 0.0]);
+        assert!(close(wrench.torque, [4.0, -6.0, 3.0]) && wrench.force == [1.0, 2.0, 3.0], "{wrench:?}");
+        assert!((wrench.power(&s) - 7.0).abs() < 1e-12, "{}", wrench.power(&s));
+        let mut xfrc = [1.0; 18];
+        wrench.add_to(&mut xfrc);
+        assert_eq!(&xfrc[..12], &[1.0; 12]);
+        assert!((0..6).all(|i| (xfrc[12 + i] - 1.0 - [1.0, 2.0, 3.0, 4.0, -6.0, 3.0][i]).abs() < 1e-12), "{xfrc:?}");
+    }
 }
