@@ -700,38 +700,43 @@ mod tests {
     }
 
     /// Walls radiate with the secant coefficient at their mean temperature:
-    /// for walls held (a step of 1 ns, k so high that the half thickness
-    /// adds nothing: 2e-12 m^2 K/W against the film's 1.4e-2) at one
-    /// temperature Tw, the radiative flow is the Stefan-Boltzmann flux
-    /// eps sigma (Tr^4 - Tw^4) over both walls' outer faces, 2 x 2 pi r L,
-    /// the convective h_c (Tc - Tw) over the same area, with the sinks
-    /// apart (Tc 300 K, Tr 280 K). With the walls at 350 and 330 K, the
-    /// secant is taken at 340 K for both. The walls move by 5e-10 K in the
-    /// step: 1e-8 relative.
+    /// for tapered walls (frustums from r 0.27 m at the band's edge to
+    /// 0.216 m at the bead, off their seats) held at one temperature Tw (a
+    /// step of 1 ns, k so high that the half thickness adds nothing: 2e-12
+    /// m^2 K/W against the film's 1.4e-2), the radiative flow is the
+    /// Stefan-Boltzmann flux eps sigma (Tr^4 - Tw^4) over both walls' outer
+    /// faces, 2 pi (r_e + r_b) L, the convective h_c (Tc - Tw) over the same
+    /// area, with the sinks apart (Tc 300 K, Tr 280 K), and the inner faces
+    /// take h_in (T_in - Tw) from the inner air held at 320 K over as much.
+    /// With the walls at 350 and 330 K, the secant is taken at 340 K for
+    /// both. The walls move by 5e-10 K in the step: 1e-8 relative.
     #[test]
     fn sidewalls_radiate_at_their_mean_temperature() {
-        let (eps, h_c, tc, tr) = (0.9, 60.0, 300.0, 280.0);
-        let mut cfg = wheel(6, 0.0);
-        cfg.sidewall.material = rubber(1e9);
-        let area = 2.0 * 2.0 * PI * 0.25 * 0.06;
+        let (eps, h_c, tc, tr, h_in, t_in) = (0.9, 60.0, 300.0, 280.0, 25.0, 320.0);
+        let mut cfg = tapered(6, (0.27, 0.216), rubber(1e9));
+        cfg.rim.bead_contact_conductance = 0.0;
+        let area = 2.0 * PI * (0.27 + 0.216) * 0.06;
         let d = WheelDrive {
             outside: OutsideExchange { convective: h_c, t_convective: tc, radiative: 1.0, t_radiant: tr, emissivity: eps },
-            h_inside: 0.0, edge_heat: [0.0; 2], ..drive(0.0)
+            h_inside: h_in, edge_heat: [0.0; 2], ..drive(0.0)
         };
+        let air = AirRow { temperature: t_in, ..held_air() };
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-8 * b.abs();
         let mut w = Wheel::new(cfg.clone(), &[350.0; 13]);
-        let (_, p) = w.step(1e-9, &d, held_air());
+        let (_, p) = w.step(1e-9, &d, air);
         let radiated = eps * crate::thermal::radiation::STEFAN_BOLTZMANN * (tr.powi(4) - 350f64.powi(4)) * area;
         assert!(close(p.sidewall_radiation, radiated), "{} vs {radiated}", p.sidewall_radiation);
         assert!(close(p.sidewall_convection, h_c * (tc - 350.0) * area), "{}", p.sidewall_convection);
+        assert!(close(p.inside, h_in * (t_in - 350.0) * area), "{}", p.inside);
         let mut start = [350.0; 13];
         start[6..12].fill(330.0);
         let mut w = Wheel::new(cfg, &start);
-        let (_, p) = w.step(1e-9, &d, held_air());
+        let (_, p) = w.step(1e-9, &d, air);
         let h_r = eps * crate::thermal::radiation::STEFAN_BOLTZMANN * (340f64.powi(2) + tr * tr) * (340.0 + tr);
         let radiated = h_r * 0.5 * area * ((tr - 350.0) + (tr - 330.0));
         assert!(close(p.sidewall_radiation, radiated), "{} vs {radiated}", p.sidewall_radiation);
         assert!(close(p.sidewall_convection, h_c * 0.5 * area * ((tc - 350.0) + (tc - 330.0))), "{}", p.sidewall_convection);
+        assert!(close(p.inside, h_in * 0.5 * area * ((t_in - 350.0) + (t_in - 330.0))), "{}", p.inside);
     }
 
     /// The rim off its beads (no seat contact) is one lumped node between
