@@ -739,6 +739,30 @@ mod tests {
         assert!(close(p.inside, h_in * 0.5 * area * ((t_in - 350.0) + (t_in - 330.0))), "{}", p.inside);
     }
 
+    /// A tapered wall of one temperature, off its seat, between the outside
+    /// air (h_o 60 W/(m^2 K) at 300 K) and the inner air (h_i 25 at 320 K):
+    /// every cell has face area over volume 1/t, so the wall stays uniform
+    /// (no conduction along it) and cools as a slab of its thickness, one
+    /// backward-Euler step T' = (C T + h'_o T_o + h'_i T_i) / (C + h'_o +
+    /// h'_i) per unit of face, C = rho c t / dt, each film through half the
+    /// wall, h' = 1 / (1/h + t/(2k)). Three steps of 20 s; round-off, 1e-9 K.
+    #[test]
+    fn a_uniform_wall_cools_as_a_slab_of_its_thickness() {
+        let (t, k, dt, t_in) = (0.004, 0.25, 20.0, 320.0);
+        let mut cfg = tapered(8, (0.27, 0.216), rubber(k));
+        cfg.rim.bead_contact_conductance = 0.0;
+        let d = WheelDrive { edge_heat: [0.0; 2], ..drive(0.0) };
+        let film = |h: f64| 1.0 / (1.0 / h + 0.5 * t / k);
+        let c = 1150.0 * 1500.0 * t / dt;
+        let mut w = Wheel::new(cfg, &[350.0; 17]);
+        let mut by_hand = 350.0;
+        for _ in 0..3 {
+            w.step(dt, &d, AirRow { temperature: t_in, ..held_air() });
+            by_hand = (c * by_hand + film(60.0) * T_AIR + film(25.0) * t_in) / (c + film(60.0) + film(25.0));
+            assert!(w.state()[..16].iter().all(|x| (x - by_hand).abs() < 1e-9), "{:?} vs {by_hand}", w.state());
+        }
+    }
+
     /// The rim off its beads (no seat contact) is one lumped node between
     /// the outside air (a rotating disc, Nusselt scaled by 1.3), the inner
     /// air through the well (h0 + h1 |v|^n, driven backwards) and the brake;
