@@ -739,6 +739,54 @@ mod tests {
         assert!(close(p.inside, h_in * 0.5 * area * ((t_in - 350.0) + (t_in - 330.0))), "{}", p.inside);
     }
 
+    /// A straight wall whose conductivity rises with temperature (k = 0.2 +
+    /// 0.002 (T - 273 K), 0.26 to 0.38 W/(m K) here) carries Q0 = 2 W from
+    /// its base to a rim held at the air's temperature, without convection.
+    /// Steady, Kirchhoff's transform U(T) = integral of k dT is linear
+    /// along the wall: U(T(x)) = U(T_L) + Q0 (L - x) / (t P), with T_L =
+    /// T_rim + Q0 / G_seat at the bead; U is quadratic in T, so T(x) is a
+    /// root by hand. Each step takes k at the field of its start, so steps
+    /// of 1e12 s are a fixed-point iteration on the steady state (60 of
+    /// them, converged to round-off, 1e-9 K). The faces join two half cells, each at
+    /// its own k: the cell centres converge at second order (observed
+    /// printed); a face taking one cell's k for both halves errs by O(ds)
+    /// per face, first order.
+    #[test]
+    fn a_wall_whose_conductivity_rises_with_temperature_conducts_as_kirchhoff_says() {
+        let (q0, h_c, t, l, p) = (2.0, 100.0, 0.004, 0.06, 2.0 * PI * 0.25);
+        let seat = 2.0 * PI * 0.25 * 0.02 * h_c;
+        let u = |temp: f64| 0.2 * (temp - 273.0) + 0.001 * (temp - 273.0).powi(2);
+        let t_l = T_AIR + q0 / seat;
+        let exact = |x: f64| {
+            let target = u(t_l) + q0 * (l - x) / (t * p);
+            273.0 + (-0.2 + (0.04 + 0.004 * target).sqrt()) / 0.002
+        };
+        let mut errors = Vec::new();
+        for n in [12, 24, 48, 96] {
+            let mut cfg = wheel(n, h_c);
+            cfg.sidewall.material.conductivity = PropertyTable { temperature: vec![273.0, 473.0], value: vec![0.2, 0.6] };
+            cfg.rim.outside_convection = RimConvection::Constant { h: 1e15 };
+            let mut w = Wheel::new(cfg, &vec![T_AIR; 2 * n + 1]);
+            let d = WheelDrive { outside: OutsideExchange { t_convective: T_AIR, ..Default::default() }, h_inside: 0.0, edge_heat: [q0, q0], ..drive(0.0) };
+            let mut before = w.state();
+            for _ in 0..60 {
+                before = w.state();
+                w.step(1e12, &d, held_air());
+            }
+            let change = (0..n).map(|i| (w.temp[i] - before[i]).abs()).fold(0.0, f64::max);
+            assert!(change < 1e-9, "not converged: {change}");
+            let ds = l / n as f64;
+            errors.push((0..n).map(|i| (w.temp[i] - exact((i as f64 + 0.5) * ds)).abs()).fold(0.0, f64::max));
+        }
+        let rise = exact(0.0) - T_AIR;
+        for pair in errors.windows(2) {
+            let order = (pair[0] / pair[1]).log2();
+            println!("k(T) wall: error {:.3e} -> {:.3e} K of a {rise:.2} K rise, order {order:.3}", pair[0], pair[1]);
+            assert!((1.9..2.1).contains(&order), "order {order}");
+        }
+        assert!(errors[1] < 1e-3 * rise, "{errors:?}");
+    }
+
     /// A tapered wall of one temperature, off its seat, between the outside
     /// air (h_o 60 W/(m^2 K) at 300 K) and the inner air (h_i 25 at 320 K):
     /// every cell has face area over volume 1/t, so the wall stays uniform
