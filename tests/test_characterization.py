@@ -15,7 +15,7 @@ import yaml
 
 from tirelab.characterization import Experiment, fit, read_measurement, write_frames_netcdf, write_points_csv
 from tirelab.characterization.output import fitted_tire, sampled_tires, write_fitted_tire
-from tirelab.characterization.synthetic import frames, points, synthesize
+from tirelab.characterization.synthetic import points, synthesize
 from tirelab.errors import ParameterError
 from tirelab.tire import Tire
 

@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..tire import Tire
 from .experiment import COMBINATIONS, PROPERTIES, UNITS, Experiment, Layer, factors_of, scaled
+from .measurements import Measurement
 
 #: Relative step of the forward-difference Jacobian (in z): the model is
 #: smooth and deterministic (the step sizes do not depend on the
@@ -75,6 +76,9 @@ class Problem:
         #: Held parameters, by their z.
         self.fixed = fixed or {}
         self.measured = {n: m.values for n, m in experiment.measurements.items()}
+        #: The last residuals computed, by z and noise: least_squares asks for the Jacobian where it
+        #: has just had them, and the forward differences start from them.
+        self._last: tuple[bytes, tuple, np.ndarray] | None = None
 
     def layers(self, z: np.ndarray) -> list[Layer]:
         logs = {(p.material, p.property): float(v) for p, v in zip(self.parameters, z)}
@@ -86,8 +90,13 @@ class Problem:
         return self.experiment.run(self.layers(z))
 
     def residuals(self, z: np.ndarray, predicted: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        key = (np.asarray(z, float).tobytes(), tuple(self.noise[n] for n in self.measured))
+        if predicted is None and self._last is not None and self._last[:2] == key:
+            return self._last[2].copy()
         p = self.predict(z) if predicted is None else predicted
-        return np.concatenate([((p[n] - self.measured[n]) / self.noise[n]).ravel() for n in self.measured])
+        r = np.concatenate([((p[n] - self.measured[n]) / self.noise[n]).ravel() for n in self.measured])
+        self._last = (*key, r)
+        return r.copy()
 
     def jacobian(self, z: np.ndarray) -> np.ndarray:
         r0 = self.residuals(z)
@@ -435,7 +444,7 @@ def fit(experiment: Experiment, tire: Tire, *, starts: int | None = None, seed: 
                       "distinct": bool(np.max(np.abs(r.x - ranked[0].x)) > 0.01 and r.cost > ranked[0].cost * (1 + 1e-6))}
                      for i, r in enumerate(ranked)]
     if held and suggest:
-        result.suggestions = suggestions(experiment, base, params, noise, limit, held)
+        result.suggestions = suggestions(experiment, tire, params, noise, limit, held)
         result.runs += sum(len(params) + 1 for _ in result.suggestions)
     return result
 
@@ -506,7 +515,7 @@ VARIANTS = (
 )
 
 
-def suggestions(experiment: Experiment, base: list[Layer], params: list[Parameter], noise: dict[str, float],
+def suggestions(experiment: Experiment, tire: Tire, params: list[Parameter], noise: dict[str, float],
                 limit: float, held: list[Parameter]) -> list[dict]:
     """For each variant of the experiment (same cameras, pixels, frame rate
     and noise), which of the `held` parameters its Jacobian at the base
@@ -523,6 +532,7 @@ def suggestions(experiment: Experiment, base: list[Layer], params: list[Paramete
             laser = laser.model_copy(update={"radius": radius})
         if "power" in change:
             laser = laser.model_copy(update={"power": laser.power * change["power"]})
+        # the same cameras (records of zeros: a Jacobian does not see them)
         cams = {}
         for n, m in experiment.measurements.items():
             times = m.times
@@ -530,23 +540,14 @@ def suggestions(experiment: Experiment, base: list[Layer], params: list[Paramete
                 rate = (len(times) - 1) / (times[-1] - times[0])
                 times = times[0] + np.arange(round((times[-1] - times[0]) * change["duration"] * rate) + 1) / rate
                 times = times[times <= spec.duration * change["duration"]]
-            cams[n] = (times, m.pixels)
+            cams[n] = Measurement(m.file, times, m.pixels, np.zeros((len(times), len(m.pixels))))
         if "duration" in change:
             duration = spec.duration * change["duration"]
             laser = laser.model_copy(update={"start": laser.start * change["duration"],
                                              "stop": laser.stop * change["duration"]})
         variant = Experiment(spec.model_copy(update={"laser": laser, "duration": duration}), experiment.where,
-                             experiment.folder)
-
-        def run(z, variant=variant, cams=cams):
-            factors = {(p.material, p.property): math.exp(v) for p, v in zip(params, z)}
-            out = variant.run(scaled(base, factors), cameras=cams)
-            return np.concatenate([(out[n] / noise[n]).ravel() for n in cams])
-
-        z0 = np.zeros(len(params))
-        r0 = run(z0)
-        jac = np.column_stack([(run(z0 + JACOBIAN_STEP * np.eye(len(params))[i]) - r0) / JACOBIAN_STEP
-                               for i in range(len(params))])
+                             experiment.folder, cams)
+        jac = Problem(variant, tire, params, noise).jacobian(np.zeros(len(params)))
         std = np.sqrt(np.diag(_covariance(jac, math.log(spec.fit.bounds))))
         out.append({"change": what,
                     "identified": [p.name for p, s in zip(params, std) if p in held and s <= limit],

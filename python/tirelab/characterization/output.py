@@ -35,7 +35,7 @@ def scaled_tables(tire: Tire, factors: dict[tuple[str, str], float]) -> dict:
     table multiplied by its factor (its temperature dependence kept)."""
     out: dict = {}
     for (material, prop), f in factors.items():
-        table = tire.spec.materials[material].__getattribute__(_TABLE[prop])
+        table = getattr(tire.spec.materials[material], _TABLE[prop])
         out.setdefault(material, {})[_TABLE[prop]] = {
             "unit": table.unit, "temperature_unit": table.temperature_unit,
             "points": [[float(t), float(f * v)] for t, v in table.points]}

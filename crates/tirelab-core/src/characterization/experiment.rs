@@ -369,24 +369,10 @@ impl LaserExperiment {
         (k * self.nx + j) * self.nx + i
     }
 
-    /// Total thickness, m.
-    pub fn thickness(&self) -> f64 {
-        *self.ze.last().unwrap()
-    }
-
     /// The laser's absorbed power over the quarter, W (a quarter of the whole).
     pub fn quarter_power(&self) -> f64 {
         let w = |i: usize| self.xe[i + 1] - self.xe[i];
         (0..self.nx * self.nx).map(|s| self.flux[s] * w(s % self.nx) * w(s / self.nx)).sum()
-    }
-
-    /// Temperatures, K: cell (i, j, k), k = 0 at the tread surface.
-    pub fn temperatures(&self) -> &[f64] {
-        &self.t
-    }
-
-    pub fn time(&self) -> f64 {
-        self.time
     }
 
     /// The laser's on-share of [t0, t1].
