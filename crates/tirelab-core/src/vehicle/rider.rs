@@ -332,4 +332,211 @@ mod tests {
             assert!(e.to_string().contains("bike.speed_feedforward"), "{e}");
         }
     }
+
+    /// A straight path along x at `v` m/s: 0.5 m samples, 200 m long.
+    fn straight(v: f64) -> Path {
+        let n = 401;
+        Path { ds: 0.5, x: (0..n).map(|i| 0.5 * i as f64).collect(), y: vec![0.0; n], speed: vec![v; n] }
+    }
+
+    fn sensed(x: f64, y: f64, heading: f64, speed: f64) -> Sensed {
+        Sensed { x, y, heading, speed, roll: 0.0, roll_rate: 0.0, steer_rate: 0.0, grip: 1.0 }
+    }
+
+    const NO_FEEDFORWARD: SpeedFeedforward = SpeedFeedforward { torque_per_acceleration: 0.0, torque_per_speed_squared: 0.0 };
+
+    #[test]
+    fn a_path_is_checked_under_its_keys() {
+        let key = |p: Path| Rider::new(p, GAINS, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).err().map(|e| (e.key, e.message));
+        assert_eq!(key(straight(20.0)), None);
+        let two = Path { ds: 1.0, x: vec![0.0, 1.0], y: vec![0.0; 2], speed: vec![10.0; 2] };
+        assert_eq!(key(two.clone()), None, "two points are a path");
+        let lengths = |e: Option<(String, String)>| e.is_some_and(|(k, m)| k == "rider.path" && m.contains("same length"));
+        assert!(lengths(key(Path { x: vec![0.0], y: vec![0.0], speed: vec![10.0], ..two.clone() })), "one point");
+        assert!(lengths(key(Path { y: vec![0.0; 3], ..two.clone() })), "y longer than x");
+        assert!(lengths(key(Path { speed: vec![10.0; 1], ..two.clone() })), "speed shorter than x");
+        for ds in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(key(Path { ds, ..two.clone() }).map(|e| e.0), Some("rider.path.ds".to_string()), "ds {ds}");
+        }
+        let finite = |e: Option<(String, String)>| e.is_some_and(|(k, m)| k == "rider.path" && m.contains("non-finite"));
+        assert!(finite(key(Path { x: vec![0.0, f64::NAN], ..two.clone() })));
+        assert!(finite(key(Path { y: vec![f64::INFINITY, 0.0], ..two.clone() })));
+        assert!(finite(key(Path { speed: vec![10.0, f64::NEG_INFINITY], ..two.clone() })));
+    }
+
+    #[test]
+    fn every_gain_must_be_finite_and_not_negative() {
+        let set = |i: usize, v: f64| {
+            let mut g = GAINS;
+            let slots = [
+                &mut g.preview, &mut g.min_preview_distance, &mut g.roll, &mut g.roll_rate, &mut g.steer_rate, &mut g.speed,
+                &mut g.speed_integral, &mut g.speed_preview, &mut g.max_lean, &mut g.body_lean, &mut g.max_body_lean, &mut g.grip_pace,
+            ];
+            *slots.into_iter().nth(i).unwrap() = v;
+            g
+        };
+        for i in 0..12 {
+            for bad in [-0.1, f64::NAN, f64::INFINITY] {
+                let e = Rider::new(straight(20.0), set(i, bad), NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).err().expect("refused");
+                assert_eq!(e.key, "rider.gains", "gain {i} = {bad}");
+            }
+            assert!(Rider::new(straight(20.0), set(i, 0.0), NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).is_ok(), "gain {i} = 0");
+        }
+        assert!(Rider::new(straight(20.0), set(11, 1.0), NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).is_ok(), "grip_pace 1");
+        let ff = SpeedFeedforward { torque_per_acceleration: 0.0, torque_per_speed_squared: -1.0 };
+        assert_eq!(Rider::new(straight(20.0), GAINS, ff, 9.81, (600.0, 1200.0)).err().unwrap().key, "bike.speed_feedforward");
+    }
+
+    #[test]
+    fn the_path_is_read_between_its_samples_and_held_at_its_ends() {
+        // x = s^2, y = 3 - s, speed = 10 + s at samples 0.5 m apart, 4 samples (1.5 m).
+        let s: Vec<f64> = (0..4).map(|i| 0.5 * i as f64).collect();
+        let p = Path { ds: 0.5, x: s.iter().map(|s| s * s).collect(), y: s.iter().map(|s| 3.0 - s).collect(), speed: s.iter().map(|s| 10.0 + s).collect() };
+        assert_eq!(p.length(), 1.5);
+        // At 0.6 m: 1/5 of the way from the sample at 0.5 to the one at 1.0.
+        let (x, y, v) = p.at(0.6);
+        assert!((x - (0.25 + 0.2 * 0.75)).abs() < 1e-15 && (y - 2.4).abs() < 1e-15 && (v - 10.6).abs() < 1e-15, "{x} {y} {v}");
+        // In the last segment, at its end, and beyond either end.
+        let (x, _, _) = p.at(1.4);
+        assert!((x - (1.0 + 0.8 * 1.25)).abs() < 1e-14, "{x}");
+        assert_eq!(p.at(1.5), (2.25, 1.5, 11.5));
+        assert_eq!(p.at(7.0), (2.25, 1.5, 11.5));
+        assert_eq!(p.at(-2.0), (0.0, 3.0, 10.0));
+        // A longer path: the segment index is not capped early (x = s^2 at 1 m samples).
+        let long = Path { ds: 1.0, x: (0..11).map(|i| (i * i) as f64).collect(), y: vec![0.0; 11], speed: vec![1.0; 11] };
+        assert_eq!(long.at(8.5).0, 72.5);
+    }
+
+    #[test]
+    fn the_target_s_acceleration_is_the_change_of_half_v_squared_over_the_distance() {
+        // speed = s (v^2 / 2 = s^2 / 2): the mean acceleration from a to b is (a + b) / 2.
+        let n = 41;
+        let p = Path { ds: 0.5, x: (0..n).map(|i| 0.5 * i as f64).collect(), y: vec![0.0; n], speed: (0..n).map(|i| 0.5 * i as f64).collect() };
+        // Over 4 m (more than two samples): from 3 to 7 m, 5 m/s^2, v^2 read at the samples.
+        assert!((p.acceleration(3.0, 7.0) - 5.0).abs() < 1e-12);
+        // Exactly two samples apart: the span itself, 3.5.
+        assert!((p.acceleration(3.0, 4.0) - 3.5).abs() < 1e-12);
+        // Closer than that: the samples either side of `from`, its own value 3.
+        assert!((p.acceleration(3.0, 3.2) - 3.0).abs() < 1e-12);
+        assert!((p.acceleration(3.0, 3.0) - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_rider_steers_for_the_circle_through_the_point_ahead() {
+        // The bike 0.3 m left of a straight path at x = 10.2, heading 0.1 rad
+        // to its left, at 15 m/s: the preview (1 s, 15 m beyond the nearest
+        // sample at 10 m) is the path's point (25, 0).
+        let gains = RiderGains { roll: 150.0, roll_rate: 30.0, steer_rate: 6.0, body_lean: 0.4, max_body_lean: 0.5, max_lean: 1.0, ..GAINS };
+        let mut rider = Rider::new(straight(20.0), gains, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        let (x, y, h, v) = (10.2, 0.3, 0.1_f64, 15.0);
+        let s = Sensed { roll: 0.05, roll_rate: 0.2, steer_rate: -0.4, ..sensed(x, y, h, v) };
+        let c = rider.command(&s, 1e-3);
+        assert_eq!(c.station, 10.0);
+        // The offset from the nearest sample (10, 0) to the bike's left.
+        let left = [-h.sin(), h.cos()];
+        assert!((c.lateral_error - (left[0] * 0.2 + left[1] * 0.3)).abs() < 1e-14, "{}", c.lateral_error);
+        // The circle tangent to the heading at the bike with the curvature
+        // asked for passes through (25, 0): its centre is 1/k to the left.
+        let k = (-c.target_roll).tan() * 9.81 / (v * v);
+        assert!(k < 0.0, "the point is to the right: a right turn, leaning right ({})", c.target_roll);
+        let centre = [x + left[0] / k, y + left[1] / k];
+        let r = ((25.0 - centre[0]).powi(2) + (0.0 - centre[1]).powi(2)).sqrt();
+        assert!((r - 1.0 / k.abs()).abs() < 1e-9 / k.abs(), "{r} vs {}", 1.0 / k.abs());
+        // The roll loop's torque, and the upper body hanging off by 0.4 of the lean.
+        let tau = -150.0 * (0.05 - c.target_roll) - 30.0 * 0.2 - 6.0 * -0.4;
+        assert!((c.steer_torque - tau).abs() < 1e-12, "{} {tau}", c.steer_torque);
+        assert!((c.target_body_lean - 0.4 * c.target_roll).abs() < 1e-15);
+        assert_eq!(c.target_speed, 20.0);
+        assert!(!c.finished);
+    }
+
+    #[test]
+    fn leans_are_capped_and_the_preview_has_a_shortest_distance() {
+        // 2 m right of the path, heading along it, slow: the preview is the
+        // shortest (4 m ahead of the nearest sample), the point (14, 0) at
+        // 2 m left: k = 2 * 2 / 20.
+        let gains = RiderGains { max_lean: 2.0, body_lean: 1.0, max_body_lean: 0.1, ..GAINS };
+        let mut rider = Rider::new(straight(20.0), gains, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        let c = rider.command(&sensed(10.0, -2.0, 0.0, 3.0), 1e-3);
+        let k = 2.0 * 2.0 / 20.0;
+        assert!((c.target_roll - (-(9.0 * k / 9.81_f64).atan())).abs() < 1e-14, "{}", c.target_roll);
+        assert_eq!(c.target_body_lean, -0.1, "capped at max_body_lean");
+        assert_eq!(c.lateral_error, -2.0);
+        // Backwards at 3 m/s the preview is as long; fast, it is the speed's.
+        let c = rider.command(&sensed(10.0, -2.0, 0.0, -3.0), 1e-3);
+        assert!((c.target_roll - (-(9.0 * k / 9.81_f64).atan())).abs() < 1e-14);
+        // At 30 m/s, 30 m ahead (the point (40, 0)): k = 4 / 904, and a lean capped at 0.3 rad.
+        let gains = RiderGains { max_lean: 0.3, ..GAINS };
+        let mut rider = Rider::new(straight(20.0), gains, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        let c = rider.command(&sensed(10.0, -2.0, 0.0, 30.0), 1e-3);
+        assert!((-(900.0 * 4.0 / 904.0 / 9.81_f64).atan()) < -0.3 && c.target_roll == -0.3, "{}", c.target_roll);
+        let c = rider.command(&sensed(10.0, 2.0, 0.0, 30.0), 1e-3);
+        assert_eq!(c.target_roll, 0.3);
+    }
+
+    #[test]
+    fn the_nearest_sample_is_found_forwards_and_backwards() {
+        let mut rider = Rider::new(straight(20.0), GAINS, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        assert_eq!(rider.command(&sensed(50.1, 1.0, 0.0, 20.0), 1e-3).station, 50.0);
+        assert_eq!(rider.command(&sensed(20.4, 0.0, 0.0, 20.0), 1e-3).station, 20.5);
+        assert_eq!(rider.command(&sensed(-3.0, 0.0, 0.0, 20.0), 1e-3).station, 0.0);
+        assert_eq!(rider.command(&sensed(300.0, 0.0, 0.0, 20.0), 1e-3).station, 200.0);
+        // Halfway between two samples: going back, the search stops at the
+        // first it reaches; going forward, it takes the later one.
+        assert_eq!(rider.command(&sensed(99.75, 0.0, 0.0, 20.0), 1e-3).station, 100.0);
+        assert_eq!(rider.command(&sensed(100.25, 0.0, 0.0, 20.0), 1e-3).station, 100.5);
+    }
+
+    #[test]
+    fn the_ride_is_finished_when_the_preview_reaches_the_path_s_end() {
+        // 200 m of path; at 15 m/s the preview is 15 m.
+        let mut rider = Rider::new(straight(20.0), GAINS, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        assert!(!rider.command(&sensed(184.5, 0.0, 0.0, 15.0), 1e-3).finished);
+        assert!(rider.command(&sensed(185.0, 0.0, 0.0, 15.0), 1e-3).finished);
+        assert!(rider.command(&sensed(190.0, 0.0, 0.0, 15.0), 1e-3).finished);
+    }
+
+    #[test]
+    fn the_speed_loop_integrates_only_within_the_torque_limits() {
+        // Integral gain 10 N m per (m/s s), proportional 2: 10 m/s slow.
+        let gains = RiderGains { speed: 2.0, speed_integral: 10.0, speed_preview: 0.0, ..GAINS };
+        let mut rider = Rider::new(straight(20.0), gains, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        let slow = sensed(50.0, 0.0, 0.0, 10.0);
+        assert_eq!(rider.command(&slow, 1.0).wheel_torque, 20.0 + 100.0);
+        assert_eq!(rider.command(&slow, 1.0).wheel_torque, 20.0 + 200.0);
+        // A step that asks beyond the drive's 600 N m is not integrated.
+        assert_eq!(rider.command(&slow, 100.0).wheel_torque, 20.0 + 10.0 * (20.0 + 1000.0));
+        assert_eq!(rider.command(&slow, 1.0).wheel_torque, 20.0 + 300.0);
+        // Too fast: braking, integrated while within the brakes' 1200 N m, then 500.
+        let fast = sensed(50.0, 0.0, 0.0, 30.0);
+        assert_eq!(rider.command(&fast, 5.0).wheel_torque, -20.0 + 10.0 * (30.0 - 50.0));
+        assert_eq!(rider.command(&fast, 10.0).wheel_torque, -20.0 + 10.0 * (-20.0 - 100.0), "beyond 1200: not integrated");
+        assert_eq!(rider.command(&fast, 1.0).wheel_torque, -20.0 + 10.0 * (-20.0 - 10.0));
+        rider.set_brake_limit(500.0);
+        assert_eq!(rider.command(&fast, 5.0).wheel_torque, -20.0 + 10.0 * (-30.0 - 50.0), "beyond 500: not integrated");
+        assert_eq!(rider.command(&fast, 1.0).wheel_torque, -20.0 + 10.0 * (-30.0 - 10.0));
+        // Beyond a limit with the error pulling back: integrated. The drag's
+        // feedforward (2 v |v|) asks for 1800 N m of drive at 30 m/s, 10 m/s
+        // too fast; riding backwards at 30 m/s, 1800 of brake, 50 m/s slow.
+        let ff = SpeedFeedforward { torque_per_acceleration: 0.0, torque_per_speed_squared: 2.0 };
+        let gains = RiderGains { speed: 0.0, ..gains };
+        let mut rider = Rider::new(straight(20.0), gains, ff, 9.81, (600.0, 1200.0)).unwrap();
+        assert_eq!(rider.command(&fast, 1.0).wheel_torque, 1800.0 - 100.0);
+        assert_eq!(rider.command(&fast, 1.0).wheel_torque, 1800.0 - 200.0);
+        let mut rider = Rider::new(straight(20.0), gains, ff, 9.81, (600.0, 1200.0)).unwrap();
+        let backwards = sensed(50.0, 0.0, 0.0, -30.0);
+        assert_eq!(rider.command(&backwards, 1.0).wheel_torque, -1800.0 + 500.0);
+        assert_eq!(rider.command(&backwards, 1.0).wheel_torque, -1800.0 + 1000.0);
+    }
+
+    #[test]
+    fn the_drag_feedforward_follows_the_direction_of_travel_and_no_grip_stops_the_pace() {
+        let ff = SpeedFeedforward { torque_per_acceleration: 0.0, torque_per_speed_squared: 0.2 };
+        let gains = RiderGains { speed: 0.0, speed_integral: 0.0, grip_pace: 0.5, ..GAINS };
+        let mut rider = Rider::new(straight(20.0), gains, ff, 9.81, (600.0, 1200.0)).unwrap();
+        assert!((rider.command(&sensed(50.0, 0.0, 0.0, 10.0), 1e-3).wheel_torque - 20.0).abs() < 1e-12);
+        assert!((rider.command(&sensed(50.0, 0.0, 0.0, -10.0), 1e-3).wheel_torque + 20.0).abs() < 1e-12);
+        let c = rider.command(&Sensed { grip: -0.2, ..sensed(50.0, 0.0, 0.0, 10.0) }, 1e-3);
+        assert_eq!(c.target_speed, 0.0);
+    }
 }
