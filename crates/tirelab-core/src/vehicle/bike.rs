@@ -865,7 +865,19 @@ mod tests {
     }
 
     fn bike() -> BikeModel {
+        bike_with(bike_config())
+    }
+
+    fn tire() -> TireComponent {
         use crate::tire::testing::{config, mf, thermal};
+        TireComponent::new(thermal(0.1), config(mf(true), true)).unwrap()
+    }
+
+    fn bike_with(cfg: BikeConfig) -> BikeModel {
+        BikeModel::new(cfg, tire(), tire()).unwrap()
+    }
+
+    fn bike_config() -> BikeConfig {
         let wheel = |body: usize, spin_dof: usize| serde_json::json!({"body": body, "spin_dof": spin_dof, "unloaded_radius": R0, "crown_radius": 0.09});
         let n = 2001;
         let cfg = serde_json::json!({
@@ -882,9 +894,7 @@ mod tests {
             "t_air": 298.15, "t_track": 308.15, "road_grip": 1.0, "gravity": 9.81, "crash_roll": 1.2, "max_path_error": 5.0,
             "record_interval": 0.01,
         });
-        let cfg: BikeConfig = serde_json::from_value(cfg).unwrap();
-        let tire = || TireComponent::new(thermal(0.1), config(mf(true), true)).unwrap();
-        BikeModel::new(cfg, tire(), tire()).unwrap()
+        serde_json::from_value(cfg).unwrap()
     }
 
     /// The state arrays (xpos, xipos, xmat, cvel, qvel) of that bike, the
@@ -904,7 +914,7 @@ mod tests {
             cvel[6 * body + 3] = V + w * r[2];
             cvel[6 * body + 5] = -w * r[0];
         }
-        let mut qvel = vec![0.0; 11];
+        let mut qvel = vec![0.0; 12];
         qvel[0] = V;
         qvel[9] = omega[0];
         qvel[10] = omega[1];
@@ -997,5 +1007,541 @@ mod tests {
         assert!((wheel.torque[1] - 300.0).abs() < 1e-9 && wheel.torque[0].abs() < 1e-12 && wheel.torque[2].abs() < 1e-12, "{:?}", wheel.torque);
         assert_eq!(frame.force, [-f[0], -f[1], -f[2]]);
         assert_eq!(chain_pull(&s, 2, 1, &d, 0.0)[0].force, [0.0; 3]);
+    }
+
+    /// Rz(psi) Ry(beta) Rx(phi), row-major as MuJoCo's xmat (its columns the body's axes).
+    fn rotation(psi: f64, beta: f64, phi: f64) -> [f64; 9] {
+        let rz = [[psi.cos(), -psi.sin(), 0.0], [psi.sin(), psi.cos(), 0.0], [0.0, 0.0, 1.0]];
+        let ry = [[beta.cos(), 0.0, beta.sin()], [0.0, 1.0, 0.0], [-beta.sin(), 0.0, beta.cos()]];
+        let rx = [[1.0, 0.0, 0.0], [0.0, phi.cos(), -phi.sin()], [0.0, phi.sin(), phi.cos()]];
+        let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] { std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())) };
+        let r = mul(mul(rz, ry), rx);
+        std::array::from_fn(|k| r[k / 3][k % 3])
+    }
+
+    fn dot(a: Vec3, b: Vec3) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
+    fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
+        (0..3).all(|i| (a[i] - b[i]).abs() <= tol * (1.0 + b[i].abs()))
+    }
+
+    /// The record row `k` of the vehicle's channels.
+    fn row(b: &BikeModel, k: usize) -> VehicleRecord {
+        let n = VehicleRecord::NAMES.len();
+        VehicleRecord::from_array(b.vehicle[k * n..(k + 1) * n].try_into().unwrap())
+    }
+
+    fn work(b: &BikeModel, name: &str) -> f64 {
+        b.work()[WORK_NAMES.iter().position(|n| *n == name).unwrap()]
+    }
+
+    #[test]
+    fn a_bad_bike_is_refused_naming_its_key() {
+        let key = |cfg: BikeConfig| BikeModel::new(cfg, tire(), tire()).err().map(|e| e.key);
+        assert_eq!(key(bike_config()), None);
+        type Set = fn(&mut BikeConfig, f64);
+        let positive: [(&str, Set); 11] = [
+            ("drive.gearbox_sprocket_radius", |c, v| c.drive.gearbox_sprocket_radius = v),
+            ("drive.rear_sprocket_radius", |c, v| c.drive.rear_sprocket_radius = v),
+            ("drive.max_wheel_torque", |c, v| c.drive.max_wheel_torque = v),
+            ("brakes.max_wheel_torque", |c, v| c.brakes.max_wheel_torque = v),
+            ("t_air", |c, v| c.t_air = v),
+            ("t_track", |c, v| c.t_track = v),
+            ("gravity", |c, v| c.gravity = v),
+            ("crash_roll", |c, v| c.crash_roll = v),
+            ("max_path_error", |c, v| c.max_path_error = v),
+            ("record_interval", |c, v| c.record_interval = v),
+            ("aero.air_density", |c, v| c.aero.air_density = v),
+        ];
+        for (name, set) in positive {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+                let mut c = bike_config();
+                set(&mut c, bad);
+                assert_eq!(key(c), Some(format!("bike.{name}")), "{name} = {bad}");
+            }
+        }
+        let upper = |stiffness: f64, damping: f64| {
+            let mut c = bike_config();
+            c.upper_body = Some(UpperBodyConfig { dof: 11, qpos: 11, stiffness, damping });
+            key(c)
+        };
+        assert_eq!(upper(300.0, 0.0), None);
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(upper(bad, 10.0), Some("bike.upper_body.stiffness".into()), "{bad}");
+        }
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(upper(300.0, bad), Some("bike.upper_body.damping".into()), "{bad}");
+        }
+        let share = |front_share: f64| {
+            let mut c = bike_config();
+            c.brakes.front_share = front_share;
+            key(c)
+        };
+        assert_eq!((share(0.0), share(1.0)), (None, None));
+        for bad in [-0.01, 1.01, f64::NAN] {
+            assert_eq!(share(bad), Some("bike.brakes.front_share".into()), "{bad}");
+        }
+        let mut c = bike_config();
+        c.road_grip = 0.0;
+        assert_eq!(key(c), Some("bike.road_grip".into()));
+        let mut c = bike_config();
+        c.front.crown_radius = R0;
+        assert_eq!(key(c), Some("bike.front.crown_radius".into()));
+        let mut c = bike_config();
+        c.rear.unloaded_radius = -1.0;
+        assert_eq!(key(c), Some("bike.rear.unloaded_radius".into()));
+        let mut c = bike_config();
+        c.path.ds = 0.0;
+        assert_eq!(key(c), Some("rider.path.ds".into()));
+        // A brush without a Magic Formula has no load law and no rolling radius.
+        let brush = |mf: bool| {
+            use crate::tire::testing::{brush_params, config, mf_params, thermal};
+            let m = crate::tire::MechanicsConfig::Brush { params: brush_params(3.6e7, 3.6e7, 3.6e4), magic_formula: mf.then(|| Box::new(mf_params())) };
+            TireComponent::new(thermal(0.1), config(m, true)).unwrap()
+        };
+        assert_eq!(BikeModel::new(bike_config(), brush(false), tire()).err().map(|e| e.key), Some("bike.front".into()));
+        assert_eq!(BikeModel::new(bike_config(), tire(), brush(false)).err().map(|e| e.key), Some("bike.rear".into()));
+        // With one, it rides, but is not linearized; nor is a state that is not finite.
+        let b = BikeModel::new(bike_config(), brush(true), brush(true)).unwrap();
+        let a = states([V / 0.31; 2], 0.0);
+        let mut xfrc = vec![0.0; 24];
+        let e = b.forces_at_contact_slips(&body_states(&a), [[0.0; 2]; 2], 0.0, &mut xfrc).err().unwrap();
+        assert!(e.message.contains("only a Magic Formula tire"), "{e}");
+        let b = bike();
+        assert!(b.forces_at_contact_slips(&body_states(&a), [[0.0, f64::NAN], [0.0; 2]], 0.0, &mut xfrc).is_err());
+        assert!(b.forces_at_contact_slips(&body_states(&a), [[0.0; 2]; 2], f64::INFINITY, &mut xfrc).is_err());
+        let mut bad = a.clone();
+        bad[4][3] = f64::NAN;
+        assert!(b.forces_at_contact_slips(&body_states(&bad), [[0.0; 2]; 2], 0.0, &mut xfrc).is_err());
+        let mut bad = a.clone();
+        bad[0][4] = f64::INFINITY;
+        assert!(b.forces_at_contact_slips(&body_states(&bad), [[0.0; 2]; 2], 0.0, &mut xfrc).is_err());
+    }
+
+    #[test]
+    fn the_model_reports_its_extent_path_and_tires() {
+        let b = bike();
+        assert_eq!(b.extent(), (4, 11, 10));
+        let mut c = bike_config();
+        c.upper_body = Some(UpperBodyConfig { dof: 11, qpos: 12, stiffness: 300.0, damping: 20.0 });
+        c.rear_frame_body = 5;
+        assert_eq!(bike_with(c).extent(), (6, 12, 13));
+        assert!((b.path_length() - 200.0).abs() < 1e-12);
+        assert_eq!((b.time(), b.station(), b.finished()), (0.0, 0.0, false));
+        assert!(std::ptr::eq(b.tire(false), &b.front.tire) && std::ptr::eq(b.tire(true), &b.rear.tire));
+    }
+
+    /// The ledger books each source's power (a wrench's F.v + T.w at the
+    /// body's centre of mass, a torque's q qdot, a damper's -c qdot^2) over
+    /// each step by the trapezoidal rule, by hand.
+    #[test]
+    fn the_ledger_books_each_power_over_the_step_by_the_trapezoidal_rule() {
+        // Body 1 with its centre of mass at the root's: its cvel is its own.
+        let xpos = [0.0, 0.0, 0.0, 1.0, 2.0, 3.0];
+        let eye = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let xmat: Vec<f64> = eye.iter().chain(&eye).copied().collect();
+        let (cvel0, qvel0) = ([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.2, -0.3, 1.0, -2.0, 0.5], [0.0, 4.0, -2.0]);
+        let (cvel1, qvel1) = ([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.4, 0.1, 3.0, 0.0, -1.0], [0.0, 2.0, 3.0]);
+        let s0 = BodyStates { xpos: &xpos, xipos: &xpos, xmat: &xmat, cvel: &cvel0, root_com: [1.0, 2.0, 3.0], qvel: &qvel0 };
+        let s1 = BodyStates { cvel: &cvel1, qvel: &qvel1, ..s0 };
+        let mut ledger = Ledger::default();
+        ledger.wrenches[0] = Wrench { body: 1, force: [10.0, 20.0, -5.0], torque: [1.0, -2.0, 3.0] };
+        ledger.torques[0] = (1, 3.0);
+        ledger.dampers[0] = (2, 5.0);
+        // F.v + T.w: 10 - 40 - 2.5 + 0.1 - 0.4 - 0.9; then 30 + 5 - 0.8 + 0.3.
+        let (p0, p1) = ([-33.7, 12.0, -20.0], [34.5, 6.0, -45.0]);
+        let at = |p: [f64; N_SOURCES]| [p[0], p[N_WRENCH], p[N_WRENCH + N_TORQUE]];
+        let (q0, q1) = (ledger.powers(&s0), ledger.powers(&s1));
+        for i in 0..3 {
+            assert!((at(q0)[i] - p0[i]).abs() < 1e-12 && (at(q1)[i] - p1[i]).abs() < 1e-12, "{q0:?} {q1:?}");
+        }
+        assert_eq!(q0.iter().filter(|p| **p != 0.0).count(), 3);
+        ledger.open(&s0, 0.01);
+        ledger.close(&s1);
+        ledger.open(&s1, 0.02);
+        ledger.close(&s0);
+        let expected: [f64; 3] = std::array::from_fn(|i| 0.5 * (p0[i] + p1[i]) * (0.01 + 0.02));
+        for i in 0..3 {
+            assert!((at(ledger.work)[i] - expected[i]).abs() < 1e-12, "{:?} {expected:?}", at(ledger.work));
+        }
+    }
+
+    /// Heading, roll and pitch from the frame's axes (a frame headed 0.3
+    /// rad, pitched nose up by 0.1 rad and rolled right by 0.2 rad about its
+    /// own forward axis: roll asin(cos(0.1) sin(0.2))), the speed as the
+    /// rear wheel centre's along the heading, the roll rate as the frame's
+    /// about its forward axis.
+    #[test]
+    fn the_rider_senses_the_frame_s_attitude_and_the_rear_wheel_s_speed() {
+        let b = bike();
+        let mut a = states([60.0, 60.0], 0.0);
+        let m = rotation(0.3, -0.1, 0.2);
+        a[2][9..18].copy_from_slice(&m);
+        a[3][6..9].copy_from_slice(&[0.2, -0.1, 0.4]);
+        a[3][18..24].copy_from_slice(&[0.0, 0.0, 0.0, 12.0, 5.0, 1.0]);
+        a[4][6] = 0.7;
+        let (sensed, pitch) = b.sensed(&body_states(&a));
+        assert!((sensed.heading - 0.3).abs() < 1e-14 && (pitch - 0.1).abs() < 1e-14, "{} {pitch}", sensed.heading);
+        assert!((sensed.roll - (0.1_f64.cos() * 0.2_f64.sin()).asin()).abs() < 1e-14, "{}", sensed.roll);
+        assert_eq!((sensed.x, sensed.y), (-0.65, 0.0));
+        assert!((sensed.speed - (12.0 * 0.3_f64.cos() + 5.0 * 0.3_f64.sin())).abs() < 1e-14, "{}", sensed.speed);
+        assert!((sensed.roll_rate - (0.2 * m[0] - 0.1 * m[3] + 0.4 * m[6])).abs() < 1e-15, "{}", sensed.roll_rate);
+        assert_eq!(sensed.steer_rate, 0.7);
+        assert_eq!(sensed.grip, b.front.tire.output().state.grip);
+    }
+
+    /// Drag -1/2 rho CdA |v| v and lift 1/2 rho ClA |v|^2 (up) at the
+    /// centre of pressure, with v that point's velocity; the torque about
+    /// the frame's centre of mass.
+    #[test]
+    fn aero_drags_against_the_air_speed_and_lifts_at_the_centre_of_pressure() {
+        let mut c = bike_config();
+        c.aero = AeroConfig { drag_area: 0.3, lift_area: 0.05, air_density: 1.2, centre_of_pressure: [0.2, 0.1, 0.6] };
+        let b = bike_with(c);
+        let mut a = states([60.0, 60.0], 0.0);
+        let m = rotation(0.5, 0.2, -0.3);
+        a[2][9..18].copy_from_slice(&m);
+        a[1][3..6].copy_from_slice(&[0.1, 0.0, 0.4]);
+        a[3][6..12].copy_from_slice(&[0.1, -0.2, 0.3, 20.0, 1.0, -0.5]);
+        let w = b.aero(&body_states(&a));
+        // The centre of pressure: the frame's origin (0, 0, 0.5) plus R c.
+        let c = [0.2, 0.1, 0.6];
+        let p: Vec3 = std::array::from_fn(|i| [0.0, 0.0, 0.5][i] + (0..3).map(|j| m[3 * i + j] * c[j]).sum::<f64>());
+        // Its velocity: the frame's at the root's centre of mass (0, 0, 0.5), plus w x r.
+        let v: Vec3 = std::array::from_fn(|i| [20.0, 1.0, -0.5][i] + cross([0.1, -0.2, 0.3], [p[0], p[1], p[2] - 0.5])[i]);
+        let speed = dot(v, v).sqrt();
+        let f: Vec3 = std::array::from_fn(|i| -0.5 * 1.2 * 0.3 * speed * v[i] + if i == 2 { 0.5 * 1.2 * 0.05 * speed * speed } else { 0.0 });
+        assert_eq!(w.body, 1);
+        assert!(close(w.force, f, 1e-14), "{:?} {f:?}", w.force);
+        assert!(close(w.torque, cross([p[0] - 0.1, p[1], p[2] - 0.4], f), 1e-13), "{:?}", w.torque);
+    }
+
+    /// Fx at the slip point (Re from the axle along the radial direction,
+    /// with the contact's offset across it), Fy and Fz at the contact, Mz
+    /// about the road normal and Mx, My about the contact frame's axes; on a
+    /// leaning, yawed wheel whose centre of mass is off its centre.
+    #[test]
+    fn tire_wrenches_put_fx_at_the_slip_point_and_the_moments_in_the_contact_frame() {
+        let b = bike();
+        let mut a = states([60.0, 60.0], 0.0);
+        a[2][18..27].copy_from_slice(&rotation(0.3, 0.0, 0.4));
+        let com = [0.66, -0.005, R0 - 0.004];
+        a[1][6..9].copy_from_slice(&com);
+        let s = body_states(&a);
+        let pose = s.wheel(b.front.wheel.link);
+        let c = contact(&b.front.wheel.geometry, &pose, &Road::default()).unwrap();
+        let on = OnRoad { contact: Some(c), centre: pose.centre, fz: 900.0, rolling_radius: 0.305, state: b.front.state };
+        let o = TireForces { fx: 300.0, fy: -500.0, mx: 7.0, my: -11.0, mz: 13.0 };
+        let [slip, normal, moments] = tire_wrenches(&s, 2, &on, o);
+        let rel: Vec3 = std::array::from_fn(|i| c.point[i] - pose.centre[i]);
+        let along = dot(rel, c.radial);
+        let slip_point: Vec3 = std::array::from_fn(|i| pose.centre[i] + 0.305 * c.radial[i] + rel[i] - along * c.radial[i]);
+        let moment = |p: Vec3, f: Vec3| cross(std::array::from_fn(|i| p[i] - com[i]), f);
+        let fx: Vec3 = std::array::from_fn(|i| 300.0 * c.x[i]);
+        let fy: Vec3 = std::array::from_fn(|i| -500.0 * c.y[i]);
+        let fz: Vec3 = std::array::from_fn(|i| 900.0 * c.z[i]);
+        let (mfx, mfy) = (moment(slip_point, fx), moment(c.point, fy));
+        assert!(close(slip.force, std::array::from_fn(|i| fx[i] + fy[i]), 1e-14), "{:?}", slip.force);
+        assert!(close(slip.torque, std::array::from_fn(|i| mfx[i] + mfy[i] + 13.0 * c.z[i]), 1e-13), "{:?}", slip.torque);
+        assert!(close(normal.force, fz, 1e-14) && close(normal.torque, moment(c.point, fz), 1e-13), "{normal:?}");
+        assert_eq!(moments.force, [0.0; 3]);
+        assert!(close(moments.torque, std::array::from_fn(|i| 7.0 * c.x[i] - 11.0 * c.y[i]), 1e-14), "{moments:?}");
+        assert!([slip, normal, moments].iter().all(|w| w.body == 2));
+        // Unloaded or in the air: nothing, on the wheel's body.
+        let none = Wrench { body: 2, ..Default::default() };
+        assert_eq!(tire_wrenches(&s, 2, &OnRoad { fz: 0.0, ..on }, o), [none; 3]);
+        assert_eq!(tire_wrenches(&s, 2, &OnRoad { contact: None, ..on }, o), [none; 3]);
+    }
+
+    /// A wheel leaning 0.5 rad on its crown, pressed 5 mm in: its load is
+    /// the Magic Formula's at that deflection, camber, speed and spin, and
+    /// its slip ratio is at the effective rolling radius less the crown's
+    /// rho (1 - cos(gamma)); lifted clear, no load and the last radius kept.
+    #[test]
+    fn a_leaning_wheel_rolls_at_the_effective_radius_less_the_camber_drop() {
+        let b = bike();
+        let gamma = 0.5_f64;
+        let mut a = states([60.0, 60.0], 0.0);
+        a[2][18..27].copy_from_slice(&rotation(0.0, 0.0, gamma));
+        let h = (R0 - 0.09) * gamma.cos() + 0.09 - 0.005;
+        (a[0][8], a[1][8]) = (h, h);
+        let on = wheel_on_road(&b.front, &body_states(&a), &Road::default(), (40.0, -30.0)).unwrap();
+        let c = on.contact.unwrap();
+        assert!((c.deflection - 0.005).abs() < 1e-12 && (c.camber - gamma).abs() < 1e-12, "{c:?}");
+        let mf = b.front.tire.mechanics().mf().unwrap();
+        let p = b.front.tire.output().state.p_gauge;
+        let u = MfInput { fz: 0.0, kappa: 0.0, alpha: 0.0, gamma: c.camber, vx: c.vx, pressure: p, omega: Some(c.spin) };
+        let fz = mf.normal_load(&u, c.deflection, c.rate, 40.0, -30.0);
+        assert!(fz > 500.0 && on.fz == fz && on.state.fz == fz, "{fz} {}", on.fz);
+        let re = mf.effective_radius(fz, p, c.spin) - 0.09 * (1.0 - c.camber.cos());
+        assert!((on.rolling_radius - re).abs() < 1e-15, "{} {re}", on.rolling_radius);
+        assert!((on.state.slip_ratio - (60.0 * re - c.vx) / c.vx.abs()).abs() < 1e-13, "{}", on.state.slip_ratio);
+        assert_eq!((on.state.slip_angle, on.state.camber, on.state.vx), (c.slip_angle(), c.camber, c.vx));
+        assert_eq!((on.state.t_air, on.state.t_track), (298.15, 308.15));
+        assert_eq!(on.centre, [0.65, 0.0, h]);
+        // Lifted 10 cm: the contact is there (a gap), but no load.
+        (a[0][8], a[1][8]) = (h + 0.1, h + 0.1);
+        let lifted = wheel_on_road(&b.front, &body_states(&a), &Road::default(), (0.0, 0.0)).unwrap();
+        assert!(lifted.contact.is_some_and(|c| c.deflection < 0.0) && lifted.fz == 0.0);
+        // Lying flat: no contact, no load, the last radius.
+        let mut b = b;
+        b.front.rolling_radius = 0.301;
+        a[2][18..27].copy_from_slice(&rotation(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let flat = wheel_on_road(&b.front, &body_states(&a), &Road::default(), (0.0, 0.0)).unwrap();
+        assert!(flat.contact.is_none() && flat.fz == 0.0 && flat.state.fz == 0.0 && flat.rolling_radius == 0.301);
+        assert_eq!(flat.state.t_track, 308.15);
+    }
+
+    /// One step's forces, on a bike braking (5 m/s over the path's speed):
+    /// the rows and entries it owns overwritten, the rest left; the brakes
+    /// split 70/30 once the wheels carry load; the record every 10 ms.
+    #[test]
+    fn a_step_writes_what_it_owns_and_books_the_work_of_each_torque() {
+        let mut c = bike_config();
+        c.gains.steer_rate = 10.0;
+        c.gains.speed = 50.0;
+        c.path.speed = vec![15.0; 2001];
+        c.fork_damping = 100.0;
+        c.swingarm_damping = 30.0;
+        let mut b = bike_with(c);
+        let mut a = states([V / 0.31 * 1.002, V / 0.31 * 1.01], 0.0);
+        (a[4][6], a[4][7], a[4][8]) = (0.5, 0.2, -0.1);
+        a[3][8] = 0.05;
+        let s = body_states(&a);
+        let mut qpos = [0.0; 12];
+        (qpos[7], qpos[8], qpos[9]) = (0.01, 0.02, 0.03);
+        let (mut qfrc, mut xfrc) = (vec![3.0; 12], vec![7.0; 24]);
+        let (n, dt) = (25, 1e-3);
+        for _ in 0..n {
+            assert!(b.step(&s, &qpos, &mut qfrc, &mut xfrc, dt).unwrap().is_none());
+        }
+        assert!((b.time() - n as f64 * dt).abs() < 1e-15);
+        // Not its own: the world's row, the free joint's, fork's and swingarm's and dof 11.
+        assert_eq!(&xfrc[..6], &[7.0; 6]);
+        assert!([0, 1, 2, 3, 4, 5, 7, 8, 11].iter().all(|&d| qfrc[d] == 3.0), "{qfrc:?}");
+        // Steering: the arms' damping of the steer rate (the welded rider adds nothing).
+        assert_eq!(qfrc[6], -10.0 * 0.5);
+        // Braking by 50 N m s/m times 5 m/s: 70 % at the front, 30 % at the rear, against the spin.
+        assert!((qfrc[9] + 175.0).abs() < 1e-9 && (qfrc[10] + 75.0).abs() < 1e-9, "{:?}", &qfrc[9..]);
+        // The frame, the wheels: the sum of their wrenches (no drive while braking).
+        let l = &b.ledger;
+        let aero = b.aero(&s);
+        assert_eq!(l.wrenches[8], aero);
+        assert_eq!((l.wrenches[6].force, l.wrenches[7].force), ([0.0; 3], [0.0; 3]));
+        for (body, sources) in [(1, 7..9), (2, 0..3), (3, 3..7)] {
+            let mut expected = [0.0; 6];
+            for w in &l.wrenches[sources] {
+                assert_eq!(w.body, body);
+                for i in 0..3 {
+                    expected[i] += w.force[i];
+                    expected[3 + i] += w.torque[i];
+                }
+            }
+            assert_eq!(&xfrc[6 * body..6 * body + 6], &expected, "body {body}");
+        }
+        assert!(xfrc[14] > 500.0 && xfrc[20] > 500.0, "both wheels loaded: {xfrc:?}");
+        // The work of each torque and damper: steady powers over the 24 closed
+        // steps (the first step's brakes were off: the wheels had no load yet).
+        let closed = (n - 1) as f64 * dt;
+        assert!((work(&b, "steering") - closed * -5.0 * 0.5).abs() < 1e-12);
+        assert!((work(&b, "brake_front") - (closed - dt) * -175.0 * a[4][9]).abs() < 1e-9, "{}", work(&b, "brake_front"));
+        assert!((work(&b, "brake_rear") - (closed - dt) * -75.0 * a[4][10]).abs() < 1e-9);
+        assert!((work(&b, "suspension_front") - closed * -100.0 * 0.04).abs() < 1e-12);
+        assert!((work(&b, "suspension_rear") - closed * -30.0 * 0.01).abs() < 1e-12);
+        assert!((work(&b, "aero") - closed * aero.power(&s)).abs() < 1e-9 && aero.power(&s) < -1000.0);
+        assert_eq!((work(&b, "drive_wheel"), work(&b, "body_lean"), work(&b, "body_lean_damping")), (0.0, 0.0, 0.0));
+        // Recorded at the first step, then every 10 ms.
+        let rows = b.vehicle.len() / VehicleRecord::NAMES.len();
+        assert_eq!((rows, b.vehicle.len() % VehicleRecord::NAMES.len()), (3, 0));
+        for (k, t) in [0.001, 0.01, 0.02].into_iter().enumerate() {
+            assert!((row(&b, k).t - t).abs() < 1e-12, "row {k}: {}", row(&b, k).t);
+        }
+        let r = row(&b, 2);
+        assert_eq!((r.x, r.y, r.heading, r.station, r.lateral_error, r.target_roll), (-0.65, 0.0, 0.0, 0.0, 0.0, 0.0));
+        assert!((r.speed - V).abs() < 1e-12 && (r.vx_world - V).abs() < 1e-12 && r.vy_world == 0.0 && r.vz_world == 0.0);
+        assert_eq!((r.steer, r.fork_travel, r.swingarm_angle, r.body_lean), (0.01, 0.02, 0.03, 0.0));
+        assert_eq!((r.steer_rate, r.steer_torque, r.yaw_rate, r.roll_rate), (0.5, -5.0, 0.05, 0.0));
+        assert_eq!((r.target_speed, r.drive_torque), (15.0, 0.0));
+        assert!((r.brake_torque_front - 175.0).abs() < 1e-9 && (r.brake_torque_rear - 75.0).abs() < 1e-9);
+        assert_eq!((r.com_x, r.com_y, r.com_z), (0.0, 0.0, 0.5));
+        // The tires' rows: the wheel state (front and rear apart) and the tire's output.
+        for (i, w) in [&b.front, &b.rear].into_iter().enumerate() {
+            assert_eq!(b.tires[i].len(), 3 * BikeModel::TIRE_CHANNELS);
+            let last = &b.tires[i][2 * BikeModel::TIRE_CHANNELS..];
+            assert!((last[2] - w.state.slip_ratio).abs() < 1e-6 && last[6] == 308.15, "{:?}", &last[..N_WHEEL]);
+            assert!(last[N_WHEEL..].iter().all(|v| v.is_finite()));
+        }
+        assert!(b.tires[1][2 * BikeModel::TIRE_CHANNELS + 2] > b.tires[0][2 * BikeModel::TIRE_CHANNELS + 2] + 5e-3);
+        assert!(b.timing().iter().all(|t| *t > 0.0), "{:?}", b.timing());
+        // A state that diverged ends the ride, which then stays ended.
+        let mut bad = a.clone();
+        bad[4][0] = f64::NAN;
+        let reason = b.step(&body_states(&bad), &qpos, &mut qfrc, &mut xfrc, dt).unwrap().unwrap().reason.clone();
+        assert!(reason.contains("diverged"), "{reason}");
+        let (t, before) = (b.time(), xfrc.clone());
+        assert!(b.step(&s, &qpos, &mut qfrc, &mut xfrc, dt).unwrap().is_some_and(|c| c.t == t));
+        assert_eq!((b.time(), &xfrc), (t, &before));
+    }
+
+    /// The rider eases the drive as the front goes light and the brakes as
+    /// the rear does, in proportion below 150 N; the drive is capped at its
+    /// limit, and the chain pulls the rear wheel and the frame.
+    #[test]
+    fn a_light_wheel_eases_the_drive_or_the_brakes_and_the_drive_is_capped() {
+        let ride = |path_speed: f64, front_lift: f64, rear_lift: f64| {
+            let mut c = bike_config();
+            c.gains.speed = 50.0;
+            c.path.speed = vec![path_speed; 2001];
+            let mut b = bike_with(c);
+            let mut a = states([V / 0.31; 2], rear_lift);
+            (a[0][8], a[1][8]) = (a[0][8] + front_lift, a[1][8] + front_lift);
+            let s = body_states(&a);
+            let (mut qfrc, mut xfrc) = (vec![0.0; 12], vec![0.0; 24]);
+            for _ in 0..3 {
+                b.step(&s, &[0.0; 12], &mut qfrc, &mut xfrc, 1e-3).unwrap();
+            }
+            let fz = (b.front.state.fz, b.rear.state.fz);
+            let r = row(&b, 0);
+            b.step(&s, &[0.0; 12], &mut qfrc, &mut xfrc, 1e-3).unwrap();
+            (b, a, fz, xfrc, r)
+        };
+        // 5 m/s slow, the front 0.4 mm in: 250 N m asked, eased by Fz / 150.
+        let (b, _, (ff, fr), _, _) = ride(25.0, 0.0056, 0.0);
+        assert!(ff > 10.0 && ff < 140.0 && fr > 500.0, "{ff} {fr}");
+        assert!((b.drive_torque - 250.0 * ff / 150.0).abs() < 1e-9, "{}", b.drive_torque);
+        assert_eq!((b.front.brake, b.rear.brake), (0.0, 0.0));
+        // 5 m/s fast, the rear light: the brake eased by its Fz / 150, and
+        // the rear's share at most its share of the load.
+        let (b, _, (ff, fr), _, _) = ride(15.0, 0.0, 0.0056);
+        assert!(fr > 10.0 && fr < 140.0 && ff > 500.0, "{ff} {fr}");
+        let brake = 250.0 * fr / 150.0;
+        let rear_share = fr / (ff + fr);
+        assert!((b.rear.brake - brake * rear_share).abs() < 1e-9 && (b.front.brake - brake * (1.0 - rear_share)).abs() < 1e-9, "{} {}", b.front.brake, b.rear.brake);
+        assert_eq!(b.drive_torque, 0.0);
+        // 20 m/s slow: 1000 N m asked, 600 given; the first row (the
+        // first step, unloaded) drove nothing.
+        let (b, a, _, xfrc, first) = ride(40.0, 0.0, 0.0);
+        assert_eq!((b.drive_torque, first.drive_torque), (600.0, 0.0));
+        let s = body_states(&a);
+        let [wheel, frame] = chain_pull(&s, 3, 1, &b.cfg.drive, 600.0);
+        assert_eq!((b.ledger.wrenches[6], b.ledger.wrenches[7]), (wheel, frame));
+        let rear: Vec<f64> = (0..6).map(|i| b.ledger.wrenches[3..7].iter().map(|w| if i < 3 { w.force[i] } else { w.torque[i - 3] }).sum()).collect();
+        assert!((0..6).all(|i| (xfrc[18 + i] - rear[i]).abs() < 1e-9), "{:?} {rear:?}", &xfrc[18..]);
+        assert!(wheel.force[0] > 5000.0 && (xfrc[6] - frame.force[0] - b.ledger.wrenches[8].force[0]).abs() < 1e-9);
+    }
+
+    /// A rider hanging off: the trunk's muscles add k theta* to the hinge
+    /// (the spring and damper are MuJoCo's), the record has the torque
+    /// holding the body, -k (theta - theta*) - c theta'.
+    #[test]
+    fn the_upper_body_leans_into_the_turn_held_by_the_trunk() {
+        let mut c = bike_config();
+        c.upper_body = Some(UpperBodyConfig { dof: 11, qpos: 11, stiffness: 300.0, damping: 20.0 });
+        c.gains.body_lean = 0.5;
+        c.gains.steer_rate = 10.0;
+        c.path.y = vec![1.0; 2001];
+        let mut b = bike_with(c);
+        let mut a = states([V / 0.31; 2], 0.0);
+        (a[4][6], a[4][11]) = (0.5, 0.3);
+        let s = body_states(&a);
+        let mut qpos = [0.0; 12];
+        qpos[11] = 0.05;
+        let (mut qfrc, mut xfrc) = (vec![3.0; 12], vec![0.0; 24]);
+        for _ in 0..11 {
+            b.step(&s, &qpos, &mut qfrc, &mut xfrc, 1e-3).unwrap();
+        }
+        // The path 1 m to the left, 20 m ahead of the nearest sample (0, 1):
+        // from the rear wheel at (-0.65, 0) the point (20, 1).
+        let k = 2.0 * 1.0 / (20.65_f64.powi(2) + 1.0);
+        let lean = 0.5 * -(V * V * k / 9.81).atan();
+        let r = row(&b, 1);
+        assert!((r.target_body_lean - lean).abs() < 1e-12 && lean < -0.05, "{} {lean}", r.target_body_lean);
+        assert!((qfrc[11] - 300.0 * lean).abs() < 1e-9, "{}", qfrc[11]);
+        assert_eq!(qfrc[6], -5.0);
+        assert!((r.body_lean_torque - (-300.0 * (0.05 - lean) - 20.0 * 0.3)).abs() < 1e-9, "{}", r.body_lean_torque);
+        assert_eq!(r.body_lean, 0.05);
+        let closed = 10.0 * 1e-3;
+        assert!((work(&b, "body_lean") - closed * 300.0 * lean * 0.3).abs() < 1e-12);
+        assert!((work(&b, "body_lean_damping") - closed * -20.0 * 0.09).abs() < 1e-12);
+    }
+
+    /// Each way a ride ends, with the fall's cause: a tire saturated (slip
+    /// angle beyond 0.2 rad or slip ratio beyond 0.3, loaded) up to a second
+    /// before it.
+    #[test]
+    fn a_fall_is_named_for_the_tire_that_saturated_within_the_last_second() {
+        let mut b = bike();
+        let a = states([V / 0.31; 2], 0.0);
+        let on = wheel_on_road(&b.front, &body_states(&a), &Road::default(), (0.0, 0.0)).unwrap().contact;
+        let on = [on, on];
+        let upright = Sensed { x: 0.0, y: 0.0, heading: 0.0, speed: 20.0, roll: 0.0, roll_rate: 0.0, steer_rate: 0.0, grip: 1.0 };
+        let rolled = |roll: f64| Sensed { roll, ..upright };
+        let fall = |b: &mut BikeModel, sensed: Sensed, contacts: &[Option<Contact>; 2]| {
+            b.crash = None;
+            b.check_crash(&sensed, contacts);
+            b.crash.as_ref().map(|c| (c.t, c.reason.clone()))
+        };
+        let reason = |b: &mut BikeModel, sensed: Sensed| fall(b, sensed, &on).map(|c| c.1);
+        b.time = 3.0;
+        assert_eq!(reason(&mut b, upright), None);
+        assert_eq!(reason(&mut b, rolled(1.2)), None, "at crash_roll itself");
+        assert_eq!(fall(&mut b, rolled(1.3), &on), Some((3.0, "fell over at 74 deg of roll: lost balance (capsize)".into())));
+        assert_eq!(reason(&mut b, rolled(-1.3)), Some("fell over at -74 deg of roll: lost balance (capsize)".into()));
+        // The front slides at 3 s: a fall up to a second later is its fault.
+        b.front.state = WheelState { fz: 800.0, slip_angle: -0.21, ..b.front.state };
+        assert_eq!(reason(&mut b, upright), None);
+        assert_eq!(b.front.saturated_at, 3.0);
+        b.front.state.slip_angle = 0.05;
+        b.time = 4.0;
+        assert_eq!(reason(&mut b, rolled(1.3)), Some("fell over at 74 deg of roll: front tire saturated".into()));
+        b.time = 4.0 + 1e-9;
+        assert_eq!(reason(&mut b, rolled(1.3)), Some("fell over at 74 deg of roll: lost balance (capsize)".into()));
+        // The rear spinning up; then both.
+        b.rear.state = WheelState { fz: 800.0, slip_ratio: 0.31, ..b.rear.state };
+        b.time = 5.0;
+        assert_eq!(reason(&mut b, rolled(1.3)), Some("fell over at 74 deg of roll: rear tire saturated".into()));
+        b.front.state.slip_ratio = -0.35;
+        assert_eq!(reason(&mut b, rolled(1.3)), Some("fell over at 74 deg of roll: both tires saturated".into()));
+        // Unloaded, any slip; loaded, at the thresholds: not saturated.
+        b.time = 10.0;
+        b.front.state = WheelState { fz: 0.0, slip_angle: 0.5, slip_ratio: 0.5, ..b.front.state };
+        b.rear.state = WheelState { fz: 800.0, slip_angle: -0.2, slip_ratio: -0.3, ..b.rear.state };
+        assert_eq!(reason(&mut b, rolled(1.3)), Some("fell over at 74 deg of roll: lost balance (capsize)".into()));
+        assert_eq!((b.front.saturated_at, b.rear.saturated_at), (5.0, 5.0));
+        // A wheel lying flat is a fall at any roll.
+        assert_eq!(fall(&mut b, upright, &[on[0], None]).map(|c| c.1), Some("fell over at 0 deg of roll: lost balance (capsize)".into()));
+        assert_eq!(fall(&mut b, upright, &[None, on[1]]).map(|c| c.1), Some("fell over at 0 deg of roll: lost balance (capsize)".into()));
+        // Flipped over, either way; a fall is named first.
+        b.pitch = 0.8;
+        assert_eq!(reason(&mut b, upright), None);
+        b.pitch = 0.81;
+        assert_eq!(reason(&mut b, upright), Some("flipped over at 46 deg of pitch".into()));
+        assert!(reason(&mut b, rolled(1.3)).is_some_and(|r| r.starts_with("fell over")));
+        b.pitch = -0.81;
+        assert_eq!(reason(&mut b, upright), Some("flipped over at -46 deg of pitch".into()));
+        b.pitch = 0.0;
+        // Off the path beyond max_path_error (5 m), either side.
+        b.commands.lateral_error = 5.0;
+        assert_eq!(reason(&mut b, upright), None);
+        b.commands.lateral_error = -5.5;
+        assert_eq!(reason(&mut b, upright), Some("left the path by 5.5 m".into()));
+        b.commands.lateral_error = 0.0;
+        assert_eq!(reason(&mut b, Sensed { speed: f64::NAN, ..upright }), Some("the state is no longer finite".into()));
+    }
+
+    #[test]
+    fn a_brake_share_of_0_or_1_puts_the_whole_brake_at_one_end_as_the_loads_allow() {
+        let rear_only = BrakesConfig { front_share: 0.0, max_wheel_torque: 800.0 };
+        // All at the rear while it carries everything; the front takes what the rear's load share leaves.
+        assert_eq!(BrakeSplit::new(&rear_only, 0.0, 1000.0).torques(500.0), (0.0, 500.0));
+        let even = BrakeSplit::new(&rear_only, 1000.0, 1000.0);
+        assert_eq!((even.torques(500.0), even.largest()), ((250.0, 250.0), 1600.0));
+        let front_only = BrakesConfig { front_share: 1.0, max_wheel_torque: 800.0 };
+        let split = BrakeSplit::new(&front_only, 1000.0, 1000.0);
+        assert_eq!((split.torques(1000.0), split.largest()), ((800.0, 0.0), 800.0));
+        // Negative loads (a wheel pulled off the road) count as none.
+        assert_eq!(BrakeSplit::new(&BrakesConfig { front_share: 0.7, max_wheel_torque: 800.0 }, 1000.0, -50.0).torques(100.0), (100.0, 0.0));
     }
 }
