@@ -122,9 +122,10 @@ impl Contact {
         crown_radius * (1.0 - self.camber.cos())
     }
 
-    /// Slip angle, rad: `atan(vy / |vx|)` (0 for a contact that does not move).
+    /// Slip angle, rad: `atan(vy / |vx|)`, so +-pi/2 for a contact moving
+    /// only sideways and 0 for one that does not move (atan2(0, 0) = 0).
     pub fn slip_angle(&self) -> f64 {
-        if self.vx == 0.0 && self.vy == 0.0 { 0.0 } else { self.vy.atan2(self.vx.abs()) }
+        self.vy.atan2(self.vx.abs())
     }
 
     /// Slip ratio `(omega Re - vx) / |vx|` at the tire's effective rolling
@@ -275,7 +276,8 @@ mod tests {
                 spin: w.spin,
             };
             let c = contact(&G, &moved, &Road { height: 1.5, normal: [0.0, 0.0, 1.0] }).unwrap();
-            for (a, b) in [(c.deflection, base.deflection), (c.camber, base.camber), (c.vx, base.vx), (c.vy, base.vy), (c.tread_offset, base.tread_offset)] {
+            let scalars = |c: &Contact| [c.deflection, c.camber, c.vx, c.vy, c.tread_offset, c.rate, c.sliding[0], c.sliding[1]];
+            for (a, b) in scalars(&c).into_iter().zip(scalars(&base)) {
                 assert!((a - b).abs() < 1e-12, "{a} vs {b}");
             }
         }
