@@ -20,7 +20,8 @@ use crate::{ConfigError, StepError};
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DriveConfig {
-    /// The gearbox sprocket's centre in the rear frame body's frame, m.
+    /// The gearbox sprocket's centre in the rear frame body's frame, m: in
+    /// the bike's plane (y = 0), where the chain runs.
     pub gearbox_sprocket_centre: Vec3,
     pub gearbox_sprocket_radius: f64,
     pub rear_sprocket_radius: f64,
@@ -340,6 +341,10 @@ impl BikeModel {
             if !(v.is_finite() && v > 0.0) {
                 return Err(ConfigError::new(&format!("bike.{key}"), "must be finite and positive"));
             }
+        }
+        let g = cfg.drive.gearbox_sprocket_centre;
+        if !(g.iter().all(|v| v.is_finite()) && g[1] == 0.0) {
+            return Err(ConfigError::new("bike.drive.gearbox_sprocket_centre", "must be finite and in the bike's plane (y = 0)"));
         }
         if let Some(u) = &cfg.upper_body {
             if !(u.stiffness.is_finite() && u.stiffness > 0.0) {
@@ -1083,6 +1088,11 @@ mod tests {
         for bad in [-0.01, 1.01, f64::NAN] {
             assert_eq!(share(bad), Some("bike.brakes.front_share".into()), "{bad}");
         }
+        for g in [[0.2, 0.01, 0.0], [f64::NAN, 0.0, 0.0], [0.2, 0.0, f64::INFINITY]] {
+            let mut c = bike_config();
+            c.drive.gearbox_sprocket_centre = g;
+            assert_eq!(key(c), Some("bike.drive.gearbox_sprocket_centre".into()), "{g:?}");
+        }
         let mut c = bike_config();
         c.road_grip = 0.0;
         assert_eq!(key(c), Some("bike.road_grip".into()));
@@ -1187,7 +1197,10 @@ mod tests {
         assert!((sensed.roll - (0.1_f64.cos() * 0.2_f64.sin()).asin()).abs() < 1e-14, "{}", sensed.roll);
         assert_eq!((sensed.x, sensed.y), (-0.65, 0.0));
         assert!((sensed.speed - (12.0 * 0.3_f64.cos() + 5.0 * 0.3_f64.sin())).abs() < 1e-14, "{}", sensed.speed);
-        assert!((sensed.roll_rate - (0.2 * m[0] - 0.1 * m[3] + 0.4 * m[6])).abs() < 1e-15, "{}", sensed.roll_rate);
+        // The frame's forward axis: (cos(beta) cos(psi), cos(beta) sin(psi), -sin(beta)).
+        let forward = [0.1_f64.cos() * 0.3_f64.cos(), 0.1_f64.cos() * 0.3_f64.sin(), 0.1_f64.sin()];
+        assert!((m[0] - forward[0]).abs() < 1e-15 && (m[3] - forward[1]).abs() < 1e-15 && (m[6] - forward[2]).abs() < 1e-15);
+        assert!((sensed.roll_rate - dot([0.2, -0.1, 0.4], forward)).abs() < 1e-15, "{}", sensed.roll_rate);
         assert_eq!(sensed.steer_rate, 0.7);
         assert_eq!(sensed.grip, b.front.tire.output().state.grip);
     }
@@ -1350,7 +1363,9 @@ mod tests {
         assert!((work(&b, "brake_rear") - (closed - dt) * -75.0 * a[4][10]).abs() < 1e-9);
         assert!((work(&b, "suspension_front") - closed * -100.0 * 0.04).abs() < 1e-12);
         assert!((work(&b, "suspension_rear") - closed * -30.0 * 0.01).abs() < 1e-12);
-        assert!((work(&b, "aero") - closed * aero.power(&s)).abs() < 1e-9 && aero.power(&s) < -1000.0);
+        // The drag at the frame's origin, moving at V: -1/2 rho CdA V^3.
+        assert!((aero.power(&s) + 0.5 * 1.225 * 0.3 * V.powi(3)).abs() < 1e-9, "{}", aero.power(&s));
+        assert!((work(&b, "aero") - closed * aero.power(&s)).abs() < 1e-9);
         assert_eq!((work(&b, "drive_wheel"), work(&b, "body_lean"), work(&b, "body_lean_damping")), (0.0, 0.0, 0.0));
         // Recorded at the first step, then every 10 ms.
         let rows = b.vehicle.len() / VehicleRecord::NAMES.len();
@@ -1380,6 +1395,7 @@ mod tests {
         bad[4][0] = f64::NAN;
         let reason = b.step(&body_states(&bad), &qpos, &mut qfrc, &mut xfrc, dt).unwrap().unwrap().reason.clone();
         assert!(reason.contains("diverged"), "{reason}");
+        assert_eq!(b.crash().map(|c| c.reason.as_str()), Some(reason.as_str()));
         let (t, before) = (b.time(), xfrc.clone());
         assert!(b.step(&s, &qpos, &mut qfrc, &mut xfrc, dt).unwrap().is_some_and(|c| c.t == t));
         assert_eq!((b.time(), &xfrc), (t, &before));
@@ -1535,7 +1551,8 @@ mod tests {
     fn a_brake_share_of_0_or_1_puts_the_whole_brake_at_one_end_as_the_loads_allow() {
         let rear_only = BrakesConfig { front_share: 0.0, max_wheel_torque: 800.0 };
         // All at the rear while it carries everything; the front takes what the rear's load share leaves.
-        assert_eq!(BrakeSplit::new(&rear_only, 0.0, 1000.0).torques(500.0), (0.0, 500.0));
+        let rear = BrakeSplit::new(&rear_only, 0.0, 1000.0);
+        assert_eq!((rear.torques(500.0), rear.torques(5000.0), rear.largest()), ((0.0, 500.0), (0.0, 800.0), 800.0));
         let even = BrakeSplit::new(&rear_only, 1000.0, 1000.0);
         assert_eq!((even.torques(500.0), even.largest()), ((250.0, 250.0), 1600.0));
         let front_only = BrakesConfig { front_share: 1.0, max_wheel_torque: 800.0 };
@@ -1543,5 +1560,116 @@ mod tests {
         assert_eq!((split.torques(1000.0), split.largest()), ((800.0, 0.0), 800.0));
         // Negative loads (a wheel pulled off the road) count as none.
         assert_eq!(BrakeSplit::new(&BrakesConfig { front_share: 0.7, max_wheel_torque: 800.0 }, 1000.0, -50.0).torques(100.0), (100.0, 0.0));
+    }
+
+    /// The chain on a frame moved and turned (yawed, pitched, rolled): in the
+    /// frame's plane, the pull is tangent to both sprockets over their tops
+    /// (each centre its radius from the line, on the same side), the wheel's
+    /// torque about its axle is the drive torque about the frame's left
+    /// axis, the frame's the opposite force.
+    #[test]
+    fn the_chain_pulls_tangent_to_both_sprockets_on_a_frame_in_any_pose() {
+        let m = rotation(0.4, -0.05, 0.15);
+        let fp = [1.0, 2.0, 0.45];
+        let world = |p: Vec3| -> Vec3 { std::array::from_fn(|i| fp[i] + (0..3).map(|j| m[3 * i + j] * p[j]).sum::<f64>()) };
+        let axle = world([-0.5, 0.0, -0.1]);
+        let gear = world([0.05, 0.0, 0.3]);
+        let com = world([0.02, 0.0, 0.05]);
+        let xpos = [0.0, 0.0, 0.0, fp[0], fp[1], fp[2], axle[0], axle[1], axle[2]];
+        let xipos = [0.0, 0.0, 0.0, com[0], com[1], com[2], axle[0], axle[1], axle[2]];
+        let xmat: Vec<f64> = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0].iter().chain(&m).chain(&m).copied().collect();
+        let s = BodyStates { xpos: &xpos, xmat: &xmat, xipos: &xipos, cvel: &[0.0; 18], root_com: [0.0; 3], qvel: &[] };
+        let d = DriveConfig { gearbox_sprocket_centre: [0.05, 0.0, 0.3], gearbox_sprocket_radius: 0.04, rear_sprocket_radius: 0.1, max_wheel_torque: 600.0 };
+        let [wheel, frame] = chain_pull(&s, 2, 1, &d, 250.0);
+        let f = wheel.force;
+        let left = [m[1], m[4], m[7]];
+        assert!((norm(f) - 2500.0).abs() < 1e-9 && dot(f, left).abs() < 1e-9, "{f:?}");
+        // The moment of the pull about a centre is |f| times its distance from the line.
+        // (The wrench's torque is about the body's centre of mass `com`.)
+        let about = |w: &Wrench, q: Vec3, com: Vec3| -> Vec3 { let r: Vec3 = std::array::from_fn(|i| com[i] - q[i]); std::array::from_fn(|i| w.torque[i] + cross(r, w.force)[i]) };
+        let on_wheel = about(&wheel, axle, axle);
+        assert!(close(on_wheel, std::array::from_fn(|i| 250.0 * left[i]), 1e-12), "{on_wheel:?}");
+        let on_gear = about(&frame, gear, com);
+        assert!(close(on_gear, std::array::from_fn(|i| -2500.0 * 0.04 * left[i]), 1e-12), "{on_gear:?}");
+        assert_eq!(frame.force, [-f[0], -f[1], -f[2]]);
+        assert_eq!((wheel.body, frame.body), (2, 1));
+    }
+
+    /// The tire is stepped spinning about the road normal at the wheel's
+    /// angular velocity along it (on a road sloping across, the wheel's
+    /// carrier rolling and yawing): the same dissipation as the tire stepped
+    /// alone with that spin, by hand, and not the same without it.
+    #[test]
+    fn the_tire_spins_about_the_road_normal_at_the_wheel_s_rate_along_it() {
+        let mut b = bike();
+        let n = [0.0, -0.05, 1.0];
+        let len = dot(n, n).sqrt();
+        b.road = Road { height: 0.0, normal: n.map(|v| v / len) };
+        let spin = V / 0.31 * 1.002;
+        let mut a = states([spin, V / 0.31], 0.0);
+        a[3][12..15].copy_from_slice(&[0.3, spin, 2.0]);
+        let s = body_states(&a);
+        let normal_spin = (spin * -0.05 + 2.0) / len;
+        let (mut alone, mut still) = (tire(), tire());
+        let (mut qfrc, mut xfrc) = (vec![0.0; 12], vec![0.0; 24]);
+        for _ in 0..30 {
+            b.step(&s, &[0.0; 12], &mut qfrc, &mut xfrc, 1e-3).unwrap();
+            alone.step_spinning(&b.front.state, Some(normal_spin), 1e-3).unwrap();
+            still.step_spinning(&b.front.state, Some(0.0), 1e-3).unwrap();
+        }
+        assert!(b.front.state.fz > 500.0 && b.front.state.camber.abs() > 0.04, "{:?}", b.front.state);
+        assert_eq!(b.front.tire.dissipated_energy(), alone.dissipated_energy());
+        assert_ne!(b.front.tire.dissipated_energy(), still.dissipated_energy());
+    }
+
+    /// Below 1 rad/s of spin the brakes hold in proportion to it (a
+    /// viscous brake near standstill, so that a stopped wheel is not kicked
+    /// back and forth); the wheels carry load after the first step.
+    #[test]
+    fn the_brakes_act_in_proportion_to_a_spin_below_1_rad_per_s() {
+        let mut c = bike_config();
+        c.gains.speed = 50.0;
+        c.path.speed = vec![15.0; 2001];
+        let mut b = bike_with(c);
+        let a = states([0.5, -0.25], 0.0);
+        let (mut qfrc, mut xfrc) = (vec![0.0; 12], vec![0.0; 24]);
+        for _ in 0..2 {
+            b.step(&body_states(&a), &[0.0; 12], &mut qfrc, &mut xfrc, 1e-3).unwrap();
+        }
+        assert!((b.front.brake - 175.0).abs() < 1e-9 && (b.rear.brake - 75.0).abs() < 1e-9, "{} {}", b.front.brake, b.rear.brake);
+        assert!((qfrc[9] + 175.0 * 0.5).abs() < 1e-9 && (qfrc[10] - 75.0 * 0.25).abs() < 1e-9, "{:?}", &qfrc[9..]);
+    }
+
+    /// A record is taken once the time reaches the next record's within
+    /// 1e-9 of a step (the round-off of summed steps), not before.
+    #[test]
+    fn records_fall_due_within_a_billionth_of_a_step() {
+        for (interval, times) in [(0.0100005, [0.001, 0.011, 0.021]), (0.01 + 1e-13, [0.001, 0.010, 0.020])] {
+            let mut c = bike_config();
+            c.record_interval = interval;
+            let mut b = bike_with(c);
+            let a = states([V / 0.31; 2], 0.0);
+            let (mut qfrc, mut xfrc) = (vec![0.0; 12], vec![0.0; 24]);
+            for _ in 0..25 {
+                b.step(&body_states(&a), &[0.0; 12], &mut qfrc, &mut xfrc, 1e-3).unwrap();
+            }
+            let t: Vec<f64> = (0..b.vehicle.len() / VehicleRecord::NAMES.len()).map(|k| row(&b, k).t).collect();
+            assert!(t.len() == 3 && t.iter().zip(times).all(|(t, e)| (t - e).abs() < 1e-12), "interval {interval}: {t:?}");
+        }
+    }
+
+    /// Along the path: the station of the nearest sample to the rear
+    /// wheel, and the ride finished once the preview (V times 1 s) reaches
+    /// the path's end.
+    #[test]
+    fn the_station_and_the_finish_follow_the_rider() {
+        let mut c = bike_config();
+        c.path.x = (0..2001).map(|i| -195.02 + 0.1 * i as f64).collect();
+        let mut b = bike_with(c);
+        let a = states([V / 0.31; 2], 0.0);
+        let (mut qfrc, mut xfrc) = (vec![0.0; 12], vec![0.0; 24]);
+        b.step(&body_states(&a), &[0.0; 12], &mut qfrc, &mut xfrc, 1e-3).unwrap();
+        assert!((b.station() - 194.4).abs() < 1e-9 && b.finished(), "{} {}", b.station(), b.finished());
+        assert!(b.crash().is_none());
     }
 }

@@ -469,7 +469,8 @@ mod tests {
         let gains = RiderGains { max_lean: 0.3, ..GAINS };
         let mut rider = Rider::new(straight(20.0), gains, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
         let c = rider.command(&sensed(10.0, -2.0, 0.0, 30.0), 1e-3);
-        assert!((-(900.0 * 4.0 / 904.0 / 9.81_f64).atan()) < -0.3 && c.target_roll == -0.3, "{}", c.target_roll);
+        // (unclamped: -atan(900 k / g) = -0.386 rad)
+        assert_eq!(c.target_roll, -0.3);
         let c = rider.command(&sensed(10.0, 2.0, 0.0, 30.0), 1e-3);
         assert_eq!(c.target_roll, 0.3);
     }
@@ -527,6 +528,15 @@ mod tests {
         let backwards = sensed(50.0, 0.0, 0.0, -30.0);
         assert_eq!(rider.command(&backwards, 1.0).wheel_torque, -1800.0 + 500.0);
         assert_eq!(rider.command(&backwards, 1.0).wheel_torque, -1800.0 + 1000.0);
+        // At a limit itself the error is still integrated (drive 120, brake 220 N m).
+        let gains = RiderGains { speed: 2.0, ..gains };
+        let mut rider = Rider::new(straight(20.0), gains, NO_FEEDFORWARD, 9.81, (120.0, 220.0)).unwrap();
+        assert_eq!(rider.command(&slow, 1.0).wheel_torque, 20.0 + 100.0, "at the drive's limit: integrated");
+        assert_eq!(rider.command(&slow, 1.0).wheel_torque, 20.0 + 200.0, "beyond it: not");
+        assert_eq!(rider.command(&slow, 1.0).wheel_torque, 20.0 + 200.0);
+        assert_eq!(rider.command(&fast, 3.0).wheel_torque, -20.0 + 10.0 * (10.0 - 30.0), "at the brakes' limit: integrated");
+        assert_eq!(rider.command(&fast, 1.0).wheel_torque, -20.0 + 10.0 * (-20.0 - 10.0), "beyond it: not");
+        assert_eq!(rider.command(&fast, 1.0).wheel_torque, -20.0 + 10.0 * (-20.0 - 10.0));
     }
 
     #[test]
