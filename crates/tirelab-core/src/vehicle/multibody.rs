@@ -155,8 +155,8 @@ mod tests {
     /// w = (1, 2, 3), linear velocity (0.5, -0.25, 2) at the root's centre
     /// of mass (0.1, 0.2, 0.3); a point r = (4, 5, 6) from it moves at
     /// v + w x r, w x r = (2 6 - 3 5, 3 4 - 1 6, 1 5 - 2 4) = (-3, 6, -3).
-    /// The wheel's axis is the body's y column (0.6, 0.8, 0) of a rotation
-    /// about z, its carrier rate w less spin 2 times that axis. A force
+    /// The wheel's axis is the body's y column (0.48, 0.64, 0.6) of its
+    /// rotation, its carrier rate w less spin 2 times that axis. A force
     /// F = (1, 2, 3) at r = (4, 5, 6) from the centre of mass has the moment
     /// r x F = (5 3 - 6 2, 6 1 - 4 3, 4 2 - 5 1) = (3, -6, 3); with a couple
     /// (1, 0, 0) its power is F.v(com) + M.w = 6 + 1 = 7 W.
@@ -169,7 +169,8 @@ mod tests {
         let mut xipos = vec![-8.0; 6];
         xipos.extend([4.1, 5.2, 6.3]);
         let mut xmat = vec![0.5; 18];
-        xmat.extend([0.8, 0.6, 0.0, -0.6, 0.8, 0.0, 0.0, 0.0, 1.0]);
+        // Columns x = (0.8, -0.6, 0), y = (0.48, 0.64, 0.6), z = x cross y = (-0.36, -0.48, 0.8).
+        xmat.extend([0.8, 0.48, -0.36, -0.6, 0.64, -0.48, 0.0, 0.6, 0.8]);
         let qvel = [5.0, 5.0, 2.0, 5.0];
         let s = BodyStates { xpos: &xpos, xmat: &xmat, xipos: &xipos, cvel: &cvel, root_com: [0.1, 0.2, 0.3], qvel: &qvel };
         let close = |a: Vec3, b: Vec3| (0..3).all(|i| (a[i] - b[i]).abs() < 1e-12);
@@ -178,10 +179,10 @@ mod tests {
         assert!(close(s.point_velocity(2, [0.1, 0.2, 0.3]), [0.5, -0.25, 2.0]));
         let w = s.wheel(WheelLink { body: 2, spin_dof: 2 });
         assert_eq!(w.centre, [4.1, 5.2, 6.3]);
-        assert_eq!(w.axis, [0.6, 0.8, 0.0]);
+        assert_eq!(w.axis, [0.48, 0.64, 0.6]);
         assert_eq!(w.spin, 2.0);
         assert!(close(w.velocity, [-2.5, 5.75, -1.0]), "{:?}", w.velocity);
-        assert!(close(w.carrier_rate, [1.0 - 1.2, 2.0 - 1.6, 3.0]), "{:?}", w.carrier_rate);
+        assert!(close(w.carrier_rate, [1.0 - 0.96, 2.0 - 1.28, 3.0 - 1.2]), "{:?}", w.carrier_rate);
         assert_eq!(s.centre_of_mass(2), [4.1, 5.2, 6.3]);
         let wrench = Wrench::at_point(&s, 2, [1.0, 2.0, 3.0], [8.1, 10.2, 12.3]);
         assert_eq!(wrench.body, 2);
