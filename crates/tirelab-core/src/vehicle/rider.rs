@@ -486,6 +486,20 @@ mod tests {
         // first it reaches; going forward, it takes the later one.
         assert_eq!(rider.command(&sensed(99.75, 0.0, 0.0, 20.0), 1e-3).station, 100.0);
         assert_eq!(rider.command(&sensed(100.25, 0.0, 0.0, 20.0), 1e-3).station, 100.5);
+        // A lap of a circle of 20 m, whose end is its start: the search goes
+        // from where the rider was, so at the start it is the start, not the
+        // end; off the path, the sample nearest in both x and y.
+        let (r, n) = (20.0, 1257);
+        let ds = 2.0 * std::f64::consts::PI * r / (n - 1) as f64;
+        let theta = |i: usize| i as f64 * ds / r;
+        let lap = Path { ds, x: (0..n).map(|i| r * theta(i).cos()).collect(), y: (0..n).map(|i| r * theta(i).sin()).collect(), speed: vec![20.0; n] };
+        let mut rider = Rider::new(lap, GAINS, NO_FEEDFORWARD, 9.81, (600.0, 1200.0)).unwrap();
+        assert_eq!(rider.command(&sensed(r + 0.5, 0.0, 1.5, 20.0), 1e-3).station, 0.0);
+        // Outside the circle near its top: the nearest point of the circle is
+        // on the ray from its centre, at the angle atan2(21, 0.3) (sample 311).
+        let c = rider.command(&sensed(0.3, 21.0, std::f64::consts::PI, 20.0), 1e-3);
+        let nearest = (21.0_f64.atan2(0.3) * r / ds).round();
+        assert!(nearest == 311.0 && (c.station - nearest * ds).abs() < 1e-12, "{}", c.station);
     }
 
     #[test]
