@@ -500,6 +500,9 @@ mod tests {
         let c = rider.command(&sensed(0.3, 21.0, std::f64::consts::PI, 20.0), 1e-3);
         let nearest = (21.0_f64.atan2(0.3) * r / ds).round();
         assert!(nearest == 311.0 && (c.station - nearest * ds).abs() < 1e-12, "{}", c.station);
+        // Heading pi there (along the lap, -x) its left is -y: the bike is
+        // 21 - y_311 to the right of that sample.
+        assert!((c.lateral_error + (21.0 - r * theta(311).sin())).abs() < 1e-12, "{}", c.lateral_error);
     }
 
     #[test]
