@@ -1185,24 +1185,44 @@ mod tests {
     /// about its forward axis.
     #[test]
     fn the_rider_senses_the_frame_s_attitude_and_the_rear_wheel_s_speed() {
-        let b = bike();
+        // The frame as body 2 and the front wheel as body 1, the rear wheel
+        // (body 3) at (-0.65, 0.15, h) turning at w_r.
+        let mut c = bike_config();
+        (c.rear_frame_body, c.front.body) = (2, 1);
+        let mut b = bike_with(c);
         let mut a = states([60.0, 60.0], 0.0);
         let m = rotation(0.3, -0.1, 0.2);
-        a[2][9..18].copy_from_slice(&m);
-        a[3][6..9].copy_from_slice(&[0.2, -0.1, 0.4]);
-        a[3][18..24].copy_from_slice(&[0.0, 0.0, 0.0, 12.0, 5.0, 1.0]);
+        a[2][18..27].copy_from_slice(&m);
+        a[3][12..15].copy_from_slice(&[0.2, -0.1, 0.4]);
+        let h = R0 - 0.006;
+        (a[0][10], a[1][10]) = (0.15, 0.15);
+        let w_r = [0.2, 0.3, -0.1];
+        a[3][18..24].copy_from_slice(&[w_r[0], w_r[1], w_r[2], 12.0, 5.0, 1.0]);
         a[4][6] = 0.7;
-        let (sensed, pitch) = b.sensed(&body_states(&a));
+        let s = body_states(&a);
+        let (sensed, pitch) = b.sensed(&s);
         assert!((sensed.heading - 0.3).abs() < 1e-14 && (pitch - 0.1).abs() < 1e-14, "{} {pitch}", sensed.heading);
         assert!((sensed.roll - (0.1_f64.cos() * 0.2_f64.sin()).asin()).abs() < 1e-14, "{}", sensed.roll);
-        assert_eq!((sensed.x, sensed.y), (-0.65, 0.0));
-        assert!((sensed.speed - (12.0 * 0.3_f64.cos() + 5.0 * 0.3_f64.sin())).abs() < 1e-14, "{}", sensed.speed);
+        assert_eq!((sensed.x, sensed.y), (-0.65, 0.15));
+        // The rear wheel centre's velocity: cvel's v (at the root's centre of
+        // mass, (0, 0, 0.5)) plus w_r x (its offset from there).
+        let wr = cross(w_r, [-0.65, 0.15, h - 0.5]);
+        let v: Vec3 = std::array::from_fn(|i| [12.0, 5.0, 1.0][i] + wr[i]);
+        assert!((sensed.speed - (v[0] * 0.3_f64.cos() + v[1] * 0.3_f64.sin())).abs() < 1e-14, "{}", sensed.speed);
         // The frame's forward axis: (cos(beta) cos(psi), cos(beta) sin(psi), -sin(beta)).
         let forward = [0.1_f64.cos() * 0.3_f64.cos(), 0.1_f64.cos() * 0.3_f64.sin(), 0.1_f64.sin()];
         assert!((m[0] - forward[0]).abs() < 1e-15 && (m[3] - forward[1]).abs() < 1e-15 && (m[6] - forward[2]).abs() < 1e-15);
         assert!((sensed.roll_rate - dot([0.2, -0.1, 0.4], forward)).abs() < 1e-15, "{}", sensed.roll_rate);
         assert_eq!(sensed.steer_rate, 0.7);
         assert_eq!(sensed.grip, b.front.tire.output().state.grip);
+        // The record: the same velocity in the world, the frame's yaw rate.
+        let mut qpos = [0.0; 12];
+        (qpos[7], qpos[8], qpos[9]) = (0.01, 0.02, 0.03);
+        b.record(&s, &qpos, &sensed);
+        let r = row(&b, 0);
+        assert!(close([r.vx_world, r.vy_world, r.vz_world], v, 1e-15), "{:?} {v:?}", [r.vx_world, r.vy_world, r.vz_world]);
+        assert_eq!((r.yaw_rate, r.x, r.y, r.heading, r.roll, r.speed), (0.4, -0.65, 0.15, sensed.heading, sensed.roll, sensed.speed));
+        assert_eq!((r.roll_rate, r.steer, r.fork_travel, r.swingarm_angle), (sensed.roll_rate, 0.01, 0.02, 0.03));
     }
 
     /// Drag -1/2 rho CdA |v| v and lift 1/2 rho ClA |v|^2 (up) at the
@@ -1278,6 +1298,7 @@ mod tests {
         let gamma = 0.5_f64;
         let mut a = states([60.0, 60.0], 0.0);
         a[2][18..27].copy_from_slice(&rotation(0.0, 0.0, gamma));
+        a[3][16] += 1.5;
         let h = (R0 - 0.09) * gamma.cos() + 0.09 - 0.005;
         (a[0][8], a[1][8]) = (h, h);
         let on = wheel_on_road(&b.front, &body_states(&a), &Road::default(), (40.0, -30.0)).unwrap();
@@ -1291,6 +1312,7 @@ mod tests {
         let re = mf.effective_radius(fz, p, c.spin) - 0.09 * (1.0 - c.camber.cos());
         assert!((on.rolling_radius - re).abs() < 1e-15, "{} {re}", on.rolling_radius);
         assert!((on.state.slip_ratio - (60.0 * re - c.vx) / c.vx.abs()).abs() < 1e-13, "{}", on.state.slip_ratio);
+        assert!(c.slip_angle() > 0.05, "sliding to the left: {}", c.slip_angle());
         assert_eq!((on.state.slip_angle, on.state.camber, on.state.vx), (c.slip_angle(), c.camber, c.vx));
         assert_eq!((on.state.t_air, on.state.t_track), (298.15, 308.15));
         assert_eq!(on.centre, [0.65, 0.0, h]);
@@ -1301,6 +1323,7 @@ mod tests {
         // Lying flat: no contact, no load, the last radius.
         let mut b = b;
         b.front.rolling_radius = 0.301;
+        b.front.state.fz = 800.0;
         a[2][18..27].copy_from_slice(&rotation(0.0, 0.0, std::f64::consts::FRAC_PI_2));
         let flat = wheel_on_road(&b.front, &body_states(&a), &Road::default(), (0.0, 0.0)).unwrap();
         assert!(flat.contact.is_none() && flat.fz == 0.0 && flat.state.fz == 0.0 && flat.rolling_radius == 0.301);
@@ -1327,9 +1350,11 @@ mod tests {
         (qpos[7], qpos[8], qpos[9]) = (0.01, 0.02, 0.03);
         let (mut qfrc, mut xfrc) = (vec![3.0; 12], vec![7.0; 24]);
         let (n, dt) = (25, 1e-3);
+        let start = std::time::Instant::now();
         for _ in 0..n {
             assert!(b.step(&s, &qpos, &mut qfrc, &mut xfrc, dt).unwrap().is_none());
         }
+        let wall = start.elapsed().as_secs_f64();
         assert!((b.time() - n as f64 * dt).abs() < 1e-15);
         // Not its own: the world's row, the free joint's, fork's and swingarm's and dof 11.
         assert_eq!(&xfrc[..6], &[7.0; 6]);
@@ -1389,7 +1414,7 @@ mod tests {
             assert!(last[N_WHEEL..].iter().all(|v| v.is_finite()));
         }
         assert!(b.tires[1][2 * BikeModel::TIRE_CHANNELS + 2] > b.tires[0][2 * BikeModel::TIRE_CHANNELS + 2] + 5e-3);
-        assert!(b.timing().iter().all(|t| *t > 0.0), "{:?}", b.timing());
+        assert!(b.timing().iter().all(|t| *t > 0.0) && b.timing().iter().sum::<f64>() <= wall, "{:?} in {wall} s", b.timing());
         // A state that diverged ends the ride, which then stays ended.
         let mut bad = a.clone();
         bad[4][0] = f64::NAN;
