@@ -123,7 +123,7 @@ impl Contact {
     }
 
     /// Slip angle, rad: `atan(vy / |vx|)`, so +-pi/2 for a contact moving
-    /// only sideways and 0 for one that does not move (atan2(0, 0) = 0).
+    /// only sideways and 0 for one that does not move (atan2(+-0, 0) = +-0).
     pub fn slip_angle(&self) -> f64 {
         self.vy.atan2(self.vx.abs())
     }
