@@ -940,8 +940,12 @@ mod tests {
         let mut b = bike();
         let a = states([V / 0.31 * 1.002, V / 0.31 * 1.01], 0.0);
         let s = body_states(&a);
-        let mut xfrc = vec![0.0; 24];
+        // The rows of the frame and the wheels are overwritten, the world's left.
+        let mut xfrc = vec![7.0; 24];
         let out = b.forces_at_contact_slips(&s, [[0.0; 2]; 2], 0.0, &mut xfrc).unwrap();
+        let aero = b.aero(&s);
+        assert_eq!(&xfrc[..6], &[7.0; 6]);
+        assert_eq!(&xfrc[6..12], &[aero.force, aero.torque].concat()[..], "the frame: aero alone, no drive");
         let slips = out.wheel_slips;
         assert!(slips[0][0] > 0.0 && slips[1][0] > slips[0][0] && slips[0][1] == 0.0 && slips[1][1] == 0.0, "{slips:?}");
         let at = b.forces_at_contact_slips(&s, slips, 0.0, &mut xfrc).unwrap();
@@ -1600,12 +1604,13 @@ mod tests {
         let axle = world([-0.5, 0.0, -0.1]);
         let gear = world([0.05, 0.0, 0.3]);
         let com = world([0.02, 0.0, 0.05]);
-        let xpos = [0.0, 0.0, 0.0, fp[0], fp[1], fp[2], axle[0], axle[1], axle[2]];
-        let xipos = [0.0, 0.0, 0.0, com[0], com[1], com[2], axle[0], axle[1], axle[2]];
-        let xmat: Vec<f64> = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0].iter().chain(&m).chain(&m).copied().collect();
+        // The rear wheel is body 1, the frame body 2.
+        let xpos = [0.0, 0.0, 0.0, axle[0], axle[1], axle[2], fp[0], fp[1], fp[2]];
+        let xipos = [0.0, 0.0, 0.0, axle[0], axle[1], axle[2], com[0], com[1], com[2]];
+        let xmat: Vec<f64> = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0].iter().chain(&[0.5; 9]).chain(&m).copied().collect();
         let s = BodyStates { xpos: &xpos, xmat: &xmat, xipos: &xipos, cvel: &[0.0; 18], root_com: [0.0; 3], qvel: &[] };
         let d = DriveConfig { gearbox_sprocket_centre: [0.05, 0.0, 0.3], gearbox_sprocket_radius: 0.04, rear_sprocket_radius: 0.1, max_wheel_torque: 600.0 };
-        let [wheel, frame] = chain_pull(&s, 2, 1, &d, 250.0);
+        let [wheel, frame] = chain_pull(&s, 1, 2, &d, 250.0);
         let f = wheel.force;
         let left = [m[1], m[4], m[7]];
         assert!((norm(f) - 2500.0).abs() < 1e-9 && dot(f, left).abs() < 1e-9, "{f:?}");
@@ -1617,7 +1622,7 @@ mod tests {
         let on_gear = about(&frame, gear, com);
         assert!(close(on_gear, std::array::from_fn(|i| -2500.0 * 0.04 * left[i]), 1e-12), "{on_gear:?}");
         assert_eq!(frame.force, [-f[0], -f[1], -f[2]]);
-        assert_eq!((wheel.body, frame.body), (2, 1));
+        assert_eq!((wheel.body, frame.body), (1, 2));
     }
 
     /// The tire is stepped spinning about the road normal at the wheel's
