@@ -1702,4 +1702,24 @@ mod tests {
         assert!((b.station() - 194.4).abs() < 1e-9 && b.finished(), "{} {}", b.station(), b.finished());
         assert!(b.crash().is_none());
     }
+
+    /// A tire without longitudinal slip stiffness (PKX1 = 0: a set with
+    /// lateral data only) has no longitudinal relaxation length: its contact
+    /// slip ratio does not relax (rate 0), its slip angle does.
+    #[test]
+    fn a_tire_without_slip_stiffness_has_no_longitudinal_relaxation() {
+        use crate::tire::testing::{config, mf_params, thermal};
+        let mut p = mf_params();
+        p.pkx1 = 0.0;
+        let tire = || {
+            let mechanics = crate::tire::MechanicsConfig::Mf { params: Box::new(p.clone()), limits: true, alpha_star: true, transient: true };
+            TireComponent::new(thermal(0.1), config(mechanics, true)).unwrap()
+        };
+        let b = BikeModel::new(bike_config(), tire(), tire()).unwrap();
+        let a = states([V / 0.31 * 1.002; 2], 0.0);
+        let mut xfrc = vec![0.0; 24];
+        let out = b.forces_at_contact_slips(&body_states(&a), [[0.01, 0.02]; 2], 0.0, &mut xfrc).unwrap();
+        assert_eq!((out.rates[0][0], out.rates[1][0]), (0.0, 0.0));
+        assert!(out.rates[0][1] < 0.0 && out.rates[1][1] < 0.0 && out.rates.iter().flatten().all(|r| r.is_finite()), "{:?}", out.rates);
+    }
 }
