@@ -1235,25 +1235,30 @@ mod tests {
     /// the frame's centre of mass.
     #[test]
     fn aero_drags_against_the_air_speed_and_lifts_at_the_centre_of_pressure() {
+        // The frame as body 2, its origin at (1.2, -0.7, 0.5), its centre of
+        // mass at (1.3, -0.7, 0.4); the front wheel as body 1.
         let mut c = bike_config();
         c.aero = AeroConfig { drag_area: 0.3, lift_area: 0.05, air_density: 1.2, centre_of_pressure: [0.2, 0.1, 0.6] };
+        (c.rear_frame_body, c.front.body) = (2, 1);
         let b = bike_with(c);
         let mut a = states([60.0, 60.0], 0.0);
         let m = rotation(0.5, 0.2, -0.3);
-        a[2][9..18].copy_from_slice(&m);
-        a[1][3..6].copy_from_slice(&[0.1, 0.0, 0.4]);
-        a[3][6..12].copy_from_slice(&[0.1, -0.2, 0.3, 20.0, 1.0, -0.5]);
+        let (origin, com) = ([1.2, -0.7, 0.5], [1.3, -0.7, 0.4]);
+        a[0][6..9].copy_from_slice(&origin);
+        a[1][6..9].copy_from_slice(&com);
+        a[2][18..27].copy_from_slice(&m);
+        a[3][12..18].copy_from_slice(&[0.1, -0.2, 0.3, 20.0, 1.0, -0.5]);
         let w = b.aero(&body_states(&a));
-        // The centre of pressure: the frame's origin (0, 0, 0.5) plus R c.
+        // The centre of pressure: the frame's origin plus R c.
         let c = [0.2, 0.1, 0.6];
-        let p: Vec3 = std::array::from_fn(|i| [0.0, 0.0, 0.5][i] + (0..3).map(|j| m[3 * i + j] * c[j]).sum::<f64>());
+        let p: Vec3 = std::array::from_fn(|i| origin[i] + (0..3).map(|j| m[3 * i + j] * c[j]).sum::<f64>());
         // Its velocity: the frame's at the root's centre of mass (0, 0, 0.5), plus w x r.
         let v: Vec3 = std::array::from_fn(|i| [20.0, 1.0, -0.5][i] + cross([0.1, -0.2, 0.3], [p[0], p[1], p[2] - 0.5])[i]);
         let speed = dot(v, v).sqrt();
         let f: Vec3 = std::array::from_fn(|i| -0.5 * 1.2 * 0.3 * speed * v[i] + if i == 2 { 0.5 * 1.2 * 0.05 * speed * speed } else { 0.0 });
-        assert_eq!(w.body, 1);
+        assert_eq!(w.body, 2);
         assert!(close(w.force, f, 1e-14), "{:?} {f:?}", w.force);
-        assert!(close(w.torque, cross([p[0] - 0.1, p[1], p[2] - 0.4], f), 1e-13), "{:?}", w.torque);
+        assert!(close(w.torque, cross(std::array::from_fn(|i| p[i] - com[i]), f), 1e-13), "{:?}", w.torque);
     }
 
     /// Fx at the slip point (Re from the axle along the radial direction,
