@@ -440,6 +440,23 @@ mod tests {
         AirRow { capacity: 0.0, temperature: T_AIR, num: 0.0, den: 0.0, fixed: true }
     }
 
+    /// The largest difference of the first wall's n cell centres, on a wall
+    /// of length l, from the exact temperature `exact(s)`, K.
+    fn centre_error(w: &Wheel, n: usize, l: f64, exact: impl Fn(f64) -> f64) -> f64 {
+        let ds = l / n as f64;
+        (0..n).map(|i| (w.temp[i] - exact((i as f64 + 0.5) * ds)).abs()).fold(0.0, f64::max)
+    }
+
+    /// The observed order between successive halvings of the cells (printed),
+    /// each within 1.9 to 2.1.
+    fn assert_second_order(label: &str, errors: &[f64], rise: f64) {
+        for pair in errors.windows(2) {
+            let order = (pair[0] / pair[1]).log2();
+            println!("{label}: error {:.3e} -> {:.3e} K of a {rise:.2} K rise, order {order:.3}", pair[0], pair[1]);
+            assert!((1.9..2.1).contains(&order), "order {order}");
+        }
+    }
+
     /// The steady sidewall is a fin (Incropera, section 3.6: constant
     /// cross-section, heat Q0 given at its base) convecting on both faces to
     /// air at T_inf through its half thickness, h' = 1/(1/h + t/(2k)), so
@@ -474,8 +491,7 @@ mod tests {
             let mut d = drive(q0);
             d.edge_heat = [q0, q0];
             w.step(1e12, &d, held_air());
-            let ds = 0.06 / n as f64;
-            let err = (0..n).map(|i| (w.temp[i] - T_AIR - exact((i as f64 + 0.5) * ds)).abs()).fold(0.0, f64::max);
+            let err = centre_error(&w, n, 0.06, |x| T_AIR + exact(x));
             assert!((w.temp[n + 3] - w.temp[3]).abs() < 1e-9, "the two walls differ");
             errors.push((n, err));
         }
@@ -516,15 +532,10 @@ mod tests {
             let mut w = Wheel::new(cfg, &vec![T_AIR; 2 * n + 1]);
             let d = WheelDrive { outside: OutsideExchange { t_convective: T_AIR, ..Default::default() }, h_inside: 0.0, edge_heat: [q0, q0], ..drive(0.0) };
             w.step(1e12, &d, held_air());
-            let ds = l / n as f64;
-            errors.push((0..n).map(|i| (w.temp[i] - T_AIR - exact((i as f64 + 0.5) * ds)).abs()).fold(0.0, f64::max));
+            errors.push(centre_error(&w, n, l, |x| T_AIR + exact(x)));
         }
         let rise = exact(0.0);
-        for pair in errors.windows(2) {
-            let order = (pair[0] / pair[1]).log2();
-            println!("tapered wall: error {:.3e} -> {:.3e} K of a {rise:.2} K rise, order {order:.3}", pair[0], pair[1]);
-            assert!((1.9..2.1).contains(&order), "order {order}");
-        }
+        assert_second_order("tapered wall", &errors, rise);
         assert!(errors[2] < 1e-3 * rise, "{errors:?}");
     }
 
@@ -775,15 +786,10 @@ mod tests {
             }
             let change = (0..n).map(|i| (w.temp[i] - before[i]).abs()).fold(0.0, f64::max);
             assert!(change < 1e-9, "not converged: {change}");
-            let ds = l / n as f64;
-            errors.push((0..n).map(|i| (w.temp[i] - exact((i as f64 + 0.5) * ds)).abs()).fold(0.0, f64::max));
+            errors.push(centre_error(&w, n, l, &exact));
         }
         let rise = exact(0.0) - T_AIR;
-        for pair in errors.windows(2) {
-            let order = (pair[0] / pair[1]).log2();
-            println!("k(T) wall: error {:.3e} -> {:.3e} K of a {rise:.2} K rise, order {order:.3}", pair[0], pair[1]);
-            assert!((1.9..2.1).contains(&order), "order {order}");
-        }
+        assert_second_order("k(T) wall", &errors, rise);
         assert!(errors[1] < 1e-3 * rise, "{errors:?}");
     }
 
